@@ -1,0 +1,1 @@
+"""Sluice verification & validation harness."""

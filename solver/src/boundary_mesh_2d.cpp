@@ -1,0 +1,256 @@
+// Building and validating the 2-D boundary mesh; see boundary_mesh_2d.hpp.
+#include "boundary_mesh_2d.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <optional>
+
+#include "format.hpp"
+#include "input_error.hpp"
+#include "neighbour_list.hpp"
+
+namespace sluice {
+namespace {
+
+struct Edge {
+  int polyline;
+  int index;  // edge k joins input points k and k + 1 (mod n for closed polylines)
+  Vec2 p, q;
+};
+
+std::string where(std::string_view source, const PolylineSpec& line) {
+  return std::string(source) + ": boundary '" + line.name + "'";
+}
+
+void check_points(const PolylineSpec& line, double dr, std::string_view source) {
+  const std::size_t n_min = line.closed ? 3 : 2;
+  if (line.points.size() < n_min) {
+    throw InputError(where(source, line) + ": needs at least " + std::to_string(n_min) +
+                     " points, has " + std::to_string(line.points.size()));
+  }
+  const std::size_t n = line.points.size();
+  const std::size_t n_edges = line.closed ? n : n - 1;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!line.points[k].allFinite()) {
+      throw InputError(where(source, line) + ": point " + std::to_string(k) + " is not finite");
+    }
+  }
+  for (std::size_t k = 0; k < n_edges; ++k) {
+    const Vec2& p = line.points[k];
+    const Vec2& q = line.points[(k + 1) % n];
+    const double length = (q - p).norm();
+    if (length < 1e-9 * dr) {
+      throw InputError(where(source, line) + ": point " + std::to_string(k + 1) + " " +
+                       format_point<2>(q) + " repeats the previous point (zero-length segment)");
+    }
+    if (!line.refine && length > kMaxSegmentOverDr * dr) {
+      throw InputError(where(source, line) + ": segment " + std::to_string(k) + " from " +
+                       format_point<2>(p) + " has length " + format_number(length) + " > " +
+                       format_number(kMaxSegmentOverDr) + " dr = " +
+                       format_number(kMaxSegmentOverDr * dr) +
+                       " (set refine = true to split it)");
+    }
+  }
+}
+
+std::vector<Edge> collect_edges(std::span<const PolylineSpec> polylines) {
+  std::vector<Edge> edges;
+  for (std::size_t i = 0; i < polylines.size(); ++i) {
+    const auto& pts = polylines[i].points;
+    const std::size_t n_edges = polylines[i].closed ? pts.size() : pts.size() - 1;
+    for (std::size_t k = 0; k < n_edges; ++k) {
+      edges.push_back({static_cast<int>(i), static_cast<int>(k), pts[k], pts[(k + 1) % pts.size()]});
+    }
+  }
+  return edges;
+}
+
+// Rejects crossings, touchings and overlaps between input edges. Edges sharing exactly one end
+// point are neighbours along a chain: only a fold back onto each other is an error for them.
+void check_intersections(std::span<const PolylineSpec> polylines, double tol,
+                         std::string_view source) {
+  const auto edges = collect_edges(polylines);
+  auto fail = [&](const Edge& a, const Edge& b, const Vec2& at, const char* what) {
+    throw InputError(where(source, polylines[a.polyline]) + ": segment " + std::to_string(a.index) +
+                     " " + what + " segment " + std::to_string(b.index) + " of boundary '" +
+                     polylines[b.polyline].name + "' at " + format_point<2>(at) +
+                     " (boundaries must not self-intersect or cross)");
+  };
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const Edge& a = edges[i];
+    const Vec2 a_lo = a.p.cwiseMin(a.q).array() - tol;
+    const Vec2 a_hi = a.p.cwiseMax(a.q).array() + tol;
+    for (std::size_t j = i + 1; j < edges.size(); ++j) {
+      const Edge& b = edges[j];
+      if ((b.p.cwiseMax(b.q) - a_lo).minCoeff() < 0.0 || (a_hi - b.p.cwiseMin(b.q)).minCoeff() < 0.0) {
+        continue;
+      }
+      const bool share_pp = (a.p - b.p).norm() < tol, share_pq = (a.p - b.q).norm() < tol;
+      const bool share_qp = (a.q - b.p).norm() < tol, share_qq = (a.q - b.q).norm() < tol;
+      const int n_shared = share_pp + share_pq + share_qp + share_qq;
+      if (n_shared >= 2) fail(a, b, a.p, "duplicates");
+      if (n_shared == 1) {
+        const Vec2 a_other = (share_pp || share_pq) ? a.q : a.p;
+        const Vec2 b_other = (share_pp || share_qp) ? b.q : b.p;
+        if (distance_to_segment(a_other, b.p, b.q) < tol) fail(a, b, a_other, "folds back onto");
+        if (distance_to_segment(b_other, a.p, a.q) < tol) fail(a, b, b_other, "folds back onto");
+        continue;
+      }
+      const Vec2 ea = a.q - a.p, eb = b.q - b.p;
+      const double d1 = cross(ea, b.p - a.p), d2 = cross(ea, b.q - a.p);
+      const double d3 = cross(eb, a.p - b.p), d4 = cross(eb, a.q - b.p);
+      if (d1 * d2 < 0.0 && d3 * d4 < 0.0) fail(a, b, a.p + ea * (d3 / (d3 - d4)), "crosses");
+      for (const Vec2* end : {&b.p, &b.q}) {
+        if (distance_to_segment(*end, a.p, a.q) < tol) fail(a, b, *end, "touches");
+      }
+      for (const Vec2* end : {&a.p, &a.q}) {
+        if (distance_to_segment(*end, b.p, b.q) < tol) fail(a, b, *end, "touches");
+      }
+    }
+  }
+}
+
+std::vector<Vec2> refined_points(const PolylineSpec& line, double dr) {
+  std::vector<Vec2> out;
+  const std::size_t n = line.points.size();
+  const std::size_t n_edges = line.closed ? n : n - 1;
+  for (std::size_t k = 0; k < n_edges; ++k) {
+    const Vec2& p = line.points[k];
+    const Vec2& q = line.points[(k + 1) % n];
+    const long m = line.refine ? std::max(1L, std::lround((q - p).norm() / dr)) : 1L;
+    for (long i = 0; i < m; ++i) out.push_back(p + (q - p) * (static_cast<double>(i) / m));
+  }
+  if (!line.closed) out.push_back(line.points.back());
+  return out;
+}
+
+// For each open polyline, the polyline whose start its end joins.
+std::vector<int> find_successors(std::span<const PolylineSpec> polylines, double tol,
+                                 std::string_view source) {
+  const std::size_t n = polylines.size();
+  std::vector<int> successor(n, -1);
+  auto front = [&](std::size_t i) { return polylines[i].points.front(); };
+  auto back = [&](std::size_t i) { return polylines[i].points.back(); };
+  for (std::size_t i = 0; i < n; ++i) {
+    if (polylines[i].closed) continue;
+    for (const bool at_end : {true, false}) {
+      const Vec2 p = at_end ? back(i) : front(i);
+      std::vector<std::size_t> joins, reversed;
+      double nearest = std::numeric_limits<double>::infinity();
+      std::optional<std::size_t> nearest_line;
+      for (std::size_t j = 0; j < n; ++j) {
+        if (polylines[j].closed || j == i) continue;
+        const Vec2 other_join = at_end ? front(j) : back(j);
+        const Vec2 other_same = at_end ? back(j) : front(j);
+        if ((p - other_join).norm() < tol) joins.push_back(j);
+        if ((p - other_same).norm() < tol) reversed.push_back(j);
+        for (const Vec2& q : {other_join, other_same}) {
+          if ((p - q).norm() < nearest) nearest = (p - q).norm(), nearest_line = j;
+        }
+      }
+      const std::string end_name = at_end ? "ends" : "starts";
+      if (joins.size() > 1) {
+        throw InputError(where(source, polylines[i]) + ": " + end_name + " at " +
+                         format_point<2>(p) + " where more than one other boundary joins (a branch)");
+      }
+      if (joins.empty() && !reversed.empty()) {
+        throw InputError(where(source, polylines[i]) + " and boundary '" +
+                         polylines[reversed.front()].name + "' both " + end_name + " at " +
+                         format_point<2>(p) +
+                         ": one of them is reversed (its normals would point out of the fluid)");
+      }
+      if (joins.empty()) {
+        std::string msg = where(source, polylines[i]) + ": " + end_name + " at " +
+                          format_point<2>(p) + " without joining another boundary (a gap)";
+        if (nearest_line) {
+          msg += "; the nearest free end belongs to boundary '" + polylines[*nearest_line].name +
+                 "', " + format_number(nearest) + " away";
+        }
+        throw InputError(msg);
+      }
+      if (at_end) successor[i] = static_cast<int>(joins.front());
+    }
+  }
+  return successor;
+}
+
+}  // namespace
+
+std::vector<Vec2> BoundaryMesh2D::segment_starts() const {
+  std::vector<Vec2> out(n_segments());
+  for (std::size_t s = 0; s < n_segments(); ++s) out[s] = segment_start(s);
+  return out;
+}
+
+std::vector<Vec2> BoundaryMesh2D::segment_ends() const {
+  std::vector<Vec2> out(n_segments());
+  for (std::size_t s = 0; s < n_segments(); ++s) out[s] = segment_end(s);
+  return out;
+}
+
+BoundaryMesh2D build_boundary_mesh_2d(std::span<const PolylineSpec> input, double dr,
+                                      std::string_view source) {
+  if (!(dr > 0.0)) throw InputError(std::string(source) + ": dr must be positive");
+  const double tol = 1e-6 * dr;
+  // An open polyline whose last point repeats its first is a closed one.
+  std::vector<PolylineSpec> polylines(input.begin(), input.end());
+  for (auto& line : polylines) {
+    if (line.points.size() > 3 && (line.points.front() - line.points.back()).norm() < tol) {
+      line.points.pop_back();
+      line.closed = true;
+    }
+    check_points(line, dr, source);
+  }
+  check_intersections(polylines, tol, source);
+  const auto successor = find_successors(polylines, tol, source);
+
+  BoundaryMesh2D mesh;
+  std::vector<std::vector<Vec2>> points(polylines.size());
+  std::vector<int> first_vertex(polylines.size());
+  for (std::size_t i = 0; i < polylines.size(); ++i) {
+    points[i] = refined_points(polylines[i], dr);
+    first_vertex[i] = static_cast<int>(mesh.vertex.size());
+    const std::size_t n_own = polylines[i].closed ? points[i].size() : points[i].size() - 1;
+    for (std::size_t k = 0; k < n_own; ++k) mesh.vertex.push_back(points[i][k]);
+    mesh.polyline_name.push_back(polylines[i].name);
+  }
+  for (std::size_t i = 0; i < polylines.size(); ++i) {
+    const std::size_t n_pts = points[i].size();
+    const std::size_t n_seg = polylines[i].closed ? n_pts : n_pts - 1;
+    for (std::size_t k = 0; k < n_seg; ++k) {
+      const int v0 = first_vertex[i] + static_cast<int>(k);
+      int v1 = first_vertex[i] + static_cast<int>(k + 1);
+      if (polylines[i].closed && k + 1 == n_pts) v1 = first_vertex[i];
+      if (!polylines[i].closed && k + 1 == n_seg) v1 = first_vertex[successor[i]];
+      const Vec2 e = mesh.vertex[v1] - mesh.vertex[v0];
+      mesh.segment_vertices.push_back({v0, v1});
+      mesh.segment_length.push_back(e.norm());
+      mesh.segment_normal.push_back(Vec2(-e.y(), e.x()) / e.norm());
+      mesh.segment_kind.push_back(polylines[i].kind);
+      mesh.segment_polyline.push_back(static_cast<int>(i));
+    }
+  }
+  mesh.vertex_segments.assign(mesh.n_vertices(), {-1, -1});
+  for (std::size_t s = 0; s < mesh.n_segments(); ++s) {
+    mesh.vertex_segments[mesh.segment_vertices[s][1]][0] = static_cast<int>(s);
+    mesh.vertex_segments[mesh.segment_vertices[s][0]][1] = static_cast<int>(s);
+  }
+  mesh.vertex_angle.resize(mesh.n_vertices());
+  mesh.vertex_volume.resize(mesh.n_vertices());
+  for (std::size_t v = 0; v < mesh.n_vertices(); ++v) {
+    const auto [s_in, s_out] = mesh.vertex_segments[v];
+    const Vec2 e_in = mesh.segment_end(s_in) - mesh.segment_start(s_in);
+    const Vec2 e_out = mesh.segment_end(s_out) - mesh.segment_start(s_out);
+    // Interior angle = pi minus the left turn from e_in to e_out (pi/2 at a convex box corner).
+    const double theta = std::numbers::pi - std::atan2(cross(e_in, e_out), e_in.dot(e_out));
+    mesh.vertex_angle[v] = theta;
+    // The truncated lattice cell: half a cell per unit length on a flat wall, scaled by the angle,
+    // so a box of side N dr holds exactly N^2 dr^2 with free particles on the lattice inside.
+    const double mean_length = 0.5 * (mesh.segment_length[s_in] + mesh.segment_length[s_out]);
+    mesh.vertex_volume[v] = (theta / std::numbers::pi) * mean_length * 0.5 * dr;
+  }
+  return mesh;
+}
+
+}  // namespace sluice

@@ -1,0 +1,59 @@
+// 2-D boundary mesh: polylines given by coordinates, split into segments of length close to dr,
+// with vertex particles at their ends (seed paper section 3, figure 1). Segments are oriented so
+// that the fluid lies to the left of v0 -> v1; their unit normal n_s points into the fluid.
+//
+// Invalid geometry is rejected before anything is computed: a polyline that self-intersects or
+// crosses another, leaves a gap (an end that joins nothing), meets another end to end (one of the
+// two is reversed), or, when not refined, has a segment much longer than dr.
+#pragma once
+
+#include <array>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "vec.hpp"
+
+namespace sluice {
+
+enum class BoundaryKind { wall };
+
+struct PolylineSpec {
+  std::string name;
+  std::vector<Vec2> points;
+  bool closed = false;
+  BoundaryKind kind = BoundaryKind::wall;
+  bool refine = true;  // split each edge into round(L / dr) segments; else edges are segments
+};
+
+// A segment not refined by Sluice must not exceed this many dr.
+inline constexpr double kMaxSegmentOverDr = 1.5;
+
+struct BoundaryMesh2D {
+  std::vector<Vec2> vertex;
+  std::vector<double> vertex_angle;   // interior angle on the fluid side, theta_v
+  std::vector<double> vertex_volume;  // fluid volume of the truncated lattice cell at the vertex
+  std::vector<std::array<int, 2>> vertex_segments;  // {incoming, outgoing}
+
+  std::vector<std::array<int, 2>> segment_vertices;
+  std::vector<Vec2> segment_normal;  // unit, into the fluid
+  std::vector<double> segment_length;
+  std::vector<BoundaryKind> segment_kind;
+  std::vector<int> segment_polyline;
+  std::vector<std::string> polyline_name;
+
+  std::size_t n_vertices() const { return vertex.size(); }
+  std::size_t n_segments() const { return segment_vertices.size(); }
+  Vec2 segment_start(std::size_t s) const { return vertex[segment_vertices[s][0]]; }
+  Vec2 segment_end(std::size_t s) const { return vertex[segment_vertices[s][1]]; }
+  Vec2 segment_midpoint(std::size_t s) const { return 0.5 * (segment_start(s) + segment_end(s)); }
+  std::vector<Vec2> segment_starts() const;
+  std::vector<Vec2> segment_ends() const;
+};
+
+// source names the file the polylines came from, for error messages.
+BoundaryMesh2D build_boundary_mesh_2d(std::span<const PolylineSpec> polylines, double dr,
+                                      std::string_view source);
+
+}  // namespace sluice

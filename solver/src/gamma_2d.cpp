@@ -1,0 +1,91 @@
+// Closed forms of gamma_as and |grad gamma_as| for the 2-D Wendland C2 kernel; see gamma_2d.hpp.
+#include "gamma_2d.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace sluice {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// Below this |d| (in units of h) the asinh terms, weighted by d^4, vanish to round-off.
+constexpr double kTinyDistance = 1e-12;
+
+// Antiderivative of f(sqrt(delta^2 + t^2)), f(q) = (1 - q/2)^4 (2q + 1): the line integral of w.
+double line_integral_G(double t, double delta) {
+  const double t2 = t * t, t3 = t2 * t, t5 = t3 * t2;
+  const double d2 = delta * delta, d4 = d2 * d2, d6 = d4 * d2;
+  const double s = std::sqrt(d2 + t2);
+  double g = t - (5.0 / 6.0) * t3 - (3.0 / 16.0) * t5 - 2.5 * d2 * t - (5.0 / 8.0) * d2 * t3 -
+             (15.0 / 16.0) * d4 * t +
+             s * t *
+                 (t2 * t2 / 48.0 + (5.0 / 8.0) * t2 + (13.0 / 192.0) * d2 * t2 +
+                  (25.0 / 16.0) * d2 + (11.0 / 128.0) * d4);
+  if (delta > kTinyDistance) g += ((15.0 / 16.0) * d4 + (5.0 / 128.0) * d6) * std::asinh(t / delta);
+  return g;
+}
+
+// Antiderivative of the smooth part of the gamma integrand, (7/4pi) Q(q)/q^2 along the line.
+double line_integral_H(double t, double delta) {
+  const double t2 = t * t, t3 = t2 * t, t5 = t3 * t2;
+  const double d2 = delta * delta, d4 = d2 * d2, d6 = d4 * d2;
+  const double s = std::sqrt(d2 + t2);
+  double g = 0.5 * t - (5.0 / 24.0) * t3 - t5 / 32.0 - (5.0 / 8.0) * d2 * t -
+             (5.0 / 48.0) * d2 * t3 - (5.0 / 32.0) * d4 * t +
+             s * t *
+                 (t2 * t2 / 336.0 + t2 / 8.0 + (13.0 / 1344.0) * d2 * t2 + (5.0 / 16.0) * d2 +
+                  (11.0 / 896.0) * d4);
+  if (delta > kTinyDistance) g += ((3.0 / 16.0) * d4 + (5.0 / 896.0) * d6) * std::asinh(t / delta);
+  return g;
+}
+
+}  // namespace
+
+SegmentGamma segment_gamma_2d(const Vec2& r_a, const Vec2& v0, const Vec2& v1, double h) {
+  const Vec2 edge = v1 - v0;
+  const Vec2 e = edge / edge.norm();
+  const Vec2 n(-e.y(), e.x());
+  const double d = (r_a - v0).dot(n) / h;
+  SegmentGamma out;
+  if (std::abs(d) >= 2.0) return out;
+  // t1 is computed directly: t0 + |edge|/h cancels badly next to v1.
+  const double t0 = (v0 - r_a).dot(e) / h;
+  const double t1 = (v1 - r_a).dot(e) / h;
+  const double half_chord = std::sqrt(4.0 - d * d);
+  const double t0c = std::clamp(t0, -half_chord, half_chord);
+  const double t1c = std::clamp(t1, -half_chord, half_chord);
+  if (t1c <= t0c) return out;
+  const double delta = std::abs(d);
+  const double grad_magnitude =
+      7.0 / (4.0 * kPi * h) * (line_integral_G(t1c, delta) - line_integral_G(t0c, delta));
+  out.grad_gamma_as = grad_magnitude * n;
+  // On the segment's own line the subtended angle and the d-weighted term both vanish.
+  if (delta > kTinyDistance) {
+    out.gamma_as = (std::atan(t1c / d) - std::atan(t0c / d)) / (2.0 * kPi) -
+                   7.0 / (4.0 * kPi) * d * (line_integral_H(t1c, delta) - line_integral_H(t0c, delta));
+  }
+  return out;
+}
+
+double gamma_free_2d(const Vec2& r_a, const BoundaryMesh2D& mesh, std::span<const int> segments,
+                     double h) {
+  double gamma = 1.0;
+  for (const int s : segments) {
+    gamma -= segment_gamma_2d(r_a, mesh.segment_start(s), mesh.segment_end(s), h).gamma_as;
+  }
+  return gamma;
+}
+
+double gamma_vertex_2d(int v, const BoundaryMesh2D& mesh, std::span<const int> segments, double h) {
+  const auto [s_in, s_out] = mesh.vertex_segments[v];
+  double gamma = mesh.vertex_angle[v] / (2.0 * kPi);
+  for (const int s : segments) {
+    if (s == s_in || s == s_out) continue;
+    gamma -= segment_gamma_2d(mesh.vertex[v], mesh.segment_start(s), mesh.segment_end(s), h).gamma_as;
+  }
+  return gamma;
+}
+
+}  // namespace sluice

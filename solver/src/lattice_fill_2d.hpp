@@ -1,0 +1,38 @@
+// Fluid regions filled with free particles on a regular lattice of spacing dr (optionally
+// perturbed), clipped to the domain enclosed by the boundary mesh.
+//
+// A lattice point is kept when it lies in a fluid region, inside the boundaries (winding number 1
+// about the oriented loops) and at least dr/2 from every segment: the vertex particles own the
+// half cell next to the wall, so dr/2 keeps the fluid volume right on average for walls that do
+// not follow the lattice, and exactly for walls that do.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "boundary_mesh_2d.hpp"
+#include "vec.hpp"
+
+namespace sluice {
+
+struct FluidRegionSpec {
+  std::string name;
+  std::vector<Vec2> polygon;  // a closed polygon, either orientation
+};
+
+struct LatticeOptions {
+  std::optional<Vec2> origin;  // default: the lower-left corner of the fluid regions' bounding box
+  double perturbation = 0.0;   // uniform random displacement, as a fraction of dr, per component
+  std::uint64_t seed = 1;
+};
+
+inline constexpr double kMaxLatticePerturbation = 0.25;
+
+std::vector<Vec2> fill_fluid_2d(std::span<const FluidRegionSpec> regions, const BoundaryMesh2D& mesh,
+                                double dr, const LatticeOptions& options, std::string_view source);
+
+}  // namespace sluice

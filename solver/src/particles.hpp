@@ -1,0 +1,47 @@
+// Particles as a struct of arrays (seed paper section 3): free particles a in F and vertex
+// particles v in V together form the set P over which the SPH sums run.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "vec.hpp"
+
+namespace sluice {
+
+enum class ParticleKind : std::uint8_t { free = 0, vertex = 1 };
+
+template <int Dim>
+struct Particles {
+  std::vector<Vec<Dim>> position;
+  std::vector<double> volume;  // V_b = m_b / rho
+  std::vector<double> gamma;   // eq. (6)
+  std::vector<ParticleKind> kind;
+  std::vector<int> vertex_id;  // boundary vertex of a vertex particle, -1 for a free particle
+
+  std::size_t size() const { return position.size(); }
+
+  void push_back(const Vec<Dim>& x, double v, ParticleKind k, int vertex) {
+    position.push_back(x);
+    volume.push_back(v);
+    gamma.push_back(1.0);
+    kind.push_back(k);
+    vertex_id.push_back(vertex);
+  }
+
+  // new[i] = old[order[i]]
+  void reorder(std::span<const int> order) {
+    auto permute = [&](auto& field) {
+      auto old = field;
+      for (std::size_t i = 0; i < order.size(); ++i) field[i] = old[static_cast<std::size_t>(order[i])];
+    };
+    permute(position);
+    permute(volume);
+    permute(gamma);
+    permute(kind);
+    permute(vertex_id);
+  }
+};
+
+}  // namespace sluice

@@ -1,0 +1,365 @@
+// Strict TOML scene reading with toml++; see scene.hpp. The only file that knows about TOML.
+#include "scene.hpp"
+
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "format.hpp"
+#include "input_error.hpp"
+
+namespace sluice {
+namespace {
+
+// Reads one table, remembering which keys were asked for, so that finish() can reject the rest.
+// Defaults are written into the table, which then holds the resolved scene.
+class TableReader {
+ public:
+  TableReader(toml::table& table, std::string path, const std::string& file)
+      : table_(table), path_(std::move(path)), file_(file) {}
+
+  std::string key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    throw InputError(file_ + ": key '" + key_path(key) + "' " + what);
+  }
+
+  bool has(const std::string& key) {
+    used_.insert(key);
+    return table_.contains(key);
+  }
+
+  double number(const std::string& key, std::optional<double> fallback = std::nullopt) {
+    used_.insert(key);
+    const toml::node* node = table_.get(key);
+    if (!node) {
+      if (!fallback) fail(key, "is missing");
+      table_.insert_or_assign(key, *fallback);
+      return *fallback;
+    }
+    if (auto v = node->value_exact<double>()) return *v;
+    if (auto v = node->value_exact<int64_t>()) return static_cast<double>(*v);
+    fail(key, "must be a number, got " + describe(*node));
+  }
+
+  double positive(const std::string& key, std::optional<double> fallback = std::nullopt) {
+    const double x = number(key, fallback);
+    if (!(x > 0.0) || !std::isfinite(x)) fail(key, "= " + format_number(x) + " must be a positive number");
+    return x;
+  }
+
+  int64_t integer(const std::string& key, std::optional<int64_t> fallback = std::nullopt) {
+    used_.insert(key);
+    const toml::node* node = table_.get(key);
+    if (!node) {
+      if (!fallback) fail(key, "is missing");
+      table_.insert_or_assign(key, *fallback);
+      return *fallback;
+    }
+    if (auto v = node->value_exact<int64_t>()) return *v;
+    fail(key, "must be an integer, got " + describe(*node));
+  }
+
+  bool boolean(const std::string& key, bool fallback) {
+    used_.insert(key);
+    const toml::node* node = table_.get(key);
+    if (!node) {
+      table_.insert_or_assign(key, fallback);
+      return fallback;
+    }
+    if (auto v = node->value_exact<bool>()) return *v;
+    fail(key, "must be true or false, got " + describe(*node));
+  }
+
+  std::string string(const std::string& key, std::optional<std::string> fallback = std::nullopt) {
+    used_.insert(key);
+    const toml::node* node = table_.get(key);
+    if (!node) {
+      if (!fallback) fail(key, "is missing");
+      table_.insert_or_assign(key, *fallback);
+      return *fallback;
+    }
+    if (auto v = node->value_exact<std::string>()) return *v;
+    fail(key, "must be a string, got " + describe(*node));
+  }
+
+  Vec2 point(const std::string& key, std::optional<Vec2> fallback = std::nullopt) {
+    used_.insert(key);
+    const toml::node* node = table_.get(key);
+    if (!node) {
+      if (!fallback) fail(key, "is missing");
+      table_.insert_or_assign(key, toml::array{fallback->x(), fallback->y()});
+      return *fallback;
+    }
+    return to_point(*node, key);
+  }
+
+  std::vector<Vec2> points(const std::string& key) {
+    used_.insert(key);
+    const toml::array* array = table_.get_as<toml::array>(key);
+    if (!array) fail(key, table_.contains(key) ? "must be an array of [x, y] points" : "is missing");
+    std::vector<Vec2> out;
+    for (std::size_t i = 0; i < array->size(); ++i) {
+      out.push_back(to_point(*array->get(i), key + "[" + std::to_string(i) + "]"));
+    }
+    return out;
+  }
+
+  toml::table* subtable(const std::string& key) {
+    used_.insert(key);
+    toml::node* node = table_.get(key);
+    if (!node) return nullptr;
+    if (!node->is_table()) fail(key, "must be a table, got " + describe(*node));
+    return node->as_table();
+  }
+
+  toml::array* table_array(const std::string& key) {
+    used_.insert(key);
+    toml::node* node = table_.get(key);
+    if (!node) return nullptr;
+    if (!node->is_array_of_tables()) fail(key, "must be an array of tables ([[" + key + "]])");
+    return node->as_array();
+  }
+
+  // Rejects keys nobody asked for.
+  void finish() const {
+    for (auto&& [key, node] : table_) {
+      const std::string k(key.str());
+      if (!used_.count(k)) {
+        std::string known;
+        for (const auto& u : used_) known += (known.empty() ? "" : ", ") + u;
+        throw InputError(file_ + ": unknown key '" + key_path(k) + "'" +
+                         (known.empty() ? "" : " (known here: " + known + ")"));
+      }
+    }
+  }
+
+ private:
+  static std::string describe(const toml::node& node) {
+    std::ostringstream out;
+    out << node.type() << " ";
+    if (node.is_table()) {
+      out << "{...}";
+    } else if (node.is_array()) {
+      out << "[...]";
+    } else {
+      node.visit([&](auto&& v) { out << v; });
+    }
+    return out.str();
+  }
+
+  Vec2 to_point(const toml::node& node, const std::string& key) const {
+    const toml::array* a = node.as_array();
+    if (!a || a->size() != 2) fail(key, "must be a point [x, y], got " + describe(node));
+    Vec2 p;
+    for (int d = 0; d < 2; ++d) {
+      const toml::node& c = *a->get(static_cast<std::size_t>(d));
+      if (auto v = c.value_exact<double>()) {
+        p[d] = *v;
+      } else if (auto i = c.value_exact<int64_t>()) {
+        p[d] = static_cast<double>(*i);
+      } else {
+        fail(key, "must be a point of two numbers, got " + describe(node));
+      }
+    }
+    if (!p.allFinite()) fail(key, "must be finite, got " + describe(node));
+    return p;
+  }
+
+  toml::table& table_;
+  std::string path_;
+  const std::string& file_;
+  std::set<std::string> used_;
+};
+
+std::vector<Vec2> box_polygon(const Vec2& lo, const Vec2& hi) {
+  return {lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}};  // counter-clockwise
+}
+
+PolylineSpec read_boundary(toml::table& t, const std::string& path, const std::string& file) {
+  TableReader r(t, path, file);
+  PolylineSpec line;
+  line.name = r.string("name");
+  const std::string kind = r.string("kind", "wall");
+  if (kind != "wall") r.fail("kind", "= \"" + kind + "\" is not a boundary kind (known: wall)");
+  line.refine = r.boolean("refine", true);
+  const std::string shape = r.string("shape", "polyline");
+  if (shape == "box") {
+    const Vec2 lo = r.point("min"), hi = r.point("max");
+    if (!(hi.x() > lo.x() && hi.y() > lo.y())) r.fail("max", "must exceed min in x and y");
+    line.points = box_polygon(lo, hi);
+    line.closed = true;
+  } else if (shape == "polyline") {
+    line.points = r.points("points");
+    line.closed = r.boolean("closed", false);
+  } else {
+    r.fail("shape", "= \"" + shape + "\" is not a shape (known: polyline, box)");
+  }
+  r.finish();
+  return line;
+}
+
+FluidRegionSpec read_fluid(toml::table& t, const std::string& path, const std::string& file) {
+  TableReader r(t, path, file);
+  FluidRegionSpec region;
+  region.name = r.string("name");
+  const bool has_box = r.has("box"), has_polygon = r.has("polygon");
+  if (has_box == has_polygon) r.fail("box", "or 'polygon': give exactly one of the two");
+  if (has_box) {
+    toml::table* box = r.subtable("box");
+    if (!box) r.fail("box", "must be a table {min = [x, y], max = [x, y]}");
+    TableReader b(*box, path + ".box", file);
+    const Vec2 lo = b.point("min"), hi = b.point("max");
+    if (!(hi.x() > lo.x() && hi.y() > lo.y())) b.fail("max", "must exceed min in x and y");
+    b.finish();
+    region.polygon = box_polygon(lo, hi);
+  } else {
+    region.polygon = r.points("polygon");
+  }
+  r.finish();
+  return region;
+}
+
+OperatorCheckSpec read_operator_check(toml::table& t, const std::string& file) {
+  TableReader r(t, "operator_check", file);
+  OperatorCheckSpec spec;
+  const std::string name = r.string("field");
+  try {
+    spec.field.kind = manufactured_field_kind(name);
+  } catch (const std::invalid_argument& e) {
+    r.fail("field", "= \"" + name + "\": " + e.what());
+  }
+  switch (spec.field.kind) {
+    case ManufacturedField2D::Kind::linear:
+      spec.field.gradient_coefficients = r.point("gradient");
+      spec.field.constant = r.number("constant", 0.0);
+      break;
+    case ManufacturedField2D::Kind::quadratic: {
+      const char* keys[] = {"cxx", "cxy", "cyy", "cx", "cy", "c0"};
+      for (int i = 0; i < 6; ++i) spec.field.quadratic_coefficients[i] = r.number(keys[i], 0.0);
+      break;
+    }
+    case ManufacturedField2D::Kind::sin_cos:
+      spec.field.wavenumber = r.point("wavenumber");
+      spec.field.phase = r.point("phase", Vec2::Zero());
+      break;
+  }
+  r.finish();
+  return spec;
+}
+
+// Walks "a.b.2.c" through tables and arrays and sets the last key to the parsed value.
+void apply_override(toml::table& root, const std::string& assignment, const std::string& file) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw InputError(file + ": override '" + assignment + "' must read key.path=value");
+  }
+  const std::string path = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + text);
+  } catch (const toml::parse_error&) {
+    parsed.insert_or_assign("v", text);  // a bare word: take it as a string
+  }
+  std::vector<std::string> parts;
+  std::stringstream ss(path);
+  for (std::string part; std::getline(ss, part, '.');) parts.push_back(part);
+  toml::node* node = &root;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    toml::node* next = nullptr;
+    if (auto* t = node->as_table()) {
+      if (!t->contains(parts[i])) t->insert_or_assign(parts[i], toml::table{});
+      next = t->get(parts[i]);
+    } else if (auto* a = node->as_array()) {
+      const std::size_t index = std::stoul(parts[i]);
+      if (index >= a->size()) throw InputError(file + ": override '" + path + "': index " + parts[i] + " out of range");
+      next = a->get(index);
+    }
+    if (!next) throw InputError(file + ": override '" + path + "' does not name a table");
+    node = next;
+  }
+  auto* table = node->as_table();
+  if (!table) throw InputError(file + ": override '" + path + "' does not name a table key");
+  table->insert_or_assign(parts.back(), *parsed.get("v"));
+}
+
+Scene scene_from_table(toml::table& root, const std::string& file) {
+  Scene scene;
+  scene.source = file;
+  TableReader r(root, "", file);
+  scene.title = r.string("title", "");
+  scene.dimension = static_cast<int>(r.integer("dimension", 2));
+  if (scene.dimension != 2) r.fail("dimension", "= " + std::to_string(scene.dimension) + ": only 2 is implemented so far");
+
+  toml::table* numerics = r.subtable("numerics");
+  if (!numerics) r.fail("numerics", "is missing (needs at least dr)");
+  {
+    TableReader n(*numerics, "numerics", file);
+    scene.numerics.dr = n.positive("dr");
+    scene.numerics.h_over_dr = n.positive("h_over_dr", 2.0);
+    if (scene.numerics.h_over_dr < 1.0 || scene.numerics.h_over_dr > 8.0) {
+      n.fail("h_over_dr", "= " + format_number(scene.numerics.h_over_dr) + " must lie in [1, 8]");
+    }
+    n.finish();
+  }
+  if (!root.contains("lattice")) root.insert_or_assign("lattice", toml::table{});
+  {
+    TableReader l(*r.subtable("lattice"), "lattice", file);
+    if (l.has("origin")) scene.lattice.origin = l.point("origin");
+    scene.lattice.perturbation = l.number("perturbation", 0.0);
+    if (!(scene.lattice.perturbation >= 0.0 && scene.lattice.perturbation <= kMaxLatticePerturbation)) {
+      l.fail("perturbation", "= " + format_number(scene.lattice.perturbation) + " must lie in [0, " +
+                                 format_number(kMaxLatticePerturbation) + "]");
+    }
+    const int64_t seed = l.integer("seed", 1);
+    if (seed < 0) l.fail("seed", "must be >= 0");
+    scene.lattice.seed = static_cast<std::uint64_t>(seed);
+    l.finish();
+  }
+  toml::array* boundaries = r.table_array("boundary");
+  if (!boundaries || boundaries->empty()) r.fail("boundary", "is missing: give at least one [[boundary]]");
+  for (std::size_t i = 0; i < boundaries->size(); ++i) {
+    scene.boundaries.push_back(read_boundary(*boundaries->get(i)->as_table(),
+                                             "boundary." + std::to_string(i), file));
+  }
+  toml::array* fluids = r.table_array("fluid");
+  if (!fluids || fluids->empty()) r.fail("fluid", "is missing: give at least one [[fluid]]");
+  for (std::size_t i = 0; i < fluids->size(); ++i) {
+    scene.fluids.push_back(read_fluid(*fluids->get(i)->as_table(), "fluid." + std::to_string(i), file));
+  }
+  if (toml::table* check = r.subtable("operator_check")) scene.operator_check = read_operator_check(*check, file);
+  r.finish();
+  std::ostringstream out;
+  out << root << "\n";
+  scene.resolved_toml = out.str();
+  return scene;
+}
+
+}  // namespace
+
+Scene parse_scene(const std::string& text, const std::string& source,
+                  const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream msg;
+    msg << source << ":" << e.source().begin.line << ":" << e.source().begin.column
+        << ": malformed TOML: " << e.description();
+    throw InputError(msg.str());
+  }
+  for (const auto& o : overrides) apply_override(root, o, source);
+  return scene_from_table(root, source);
+}
+
+Scene read_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open the scene file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return parse_scene(buffer.str(), path, overrides);
+}
+
+}  // namespace sluice

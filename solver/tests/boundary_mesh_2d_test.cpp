@@ -1,0 +1,101 @@
+// The boundary mesh: splitting, normals, vertex angles and volumes, and rejection of bad geometry.
+#include "boundary_mesh_2d.hpp"
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "input_error.hpp"
+
+namespace sluice {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+PolylineSpec line(std::string name, std::vector<Vec2> pts, bool closed, bool refine = true) {
+  return {std::move(name), std::move(pts), closed, BoundaryKind::wall, refine};
+}
+
+std::string error_of(const std::vector<PolylineSpec>& lines, double dr) {
+  try {
+    build_boundary_mesh_2d(lines, dr, "scene.toml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(BoundaryMesh2D, BoxIsSplitWithInwardNormalsAndExactVolumes) {
+  const double dr = 0.1;
+  const auto m = build_boundary_mesh_2d(std::vector{line("box", {{0, 0}, {1, 0}, {1, 1}, {0, 1}}, true)}, dr, "t");
+  EXPECT_EQ(m.n_segments(), 40u);
+  EXPECT_EQ(m.n_vertices(), 40u);
+  double volume = 0.0;
+  for (std::size_t s = 0; s < m.n_segments(); ++s) {
+    EXPECT_NEAR(m.segment_length[s], dr, 1e-12);
+    const Vec2 inward = (Vec2(0.5, 0.5) - m.segment_midpoint(s));
+    EXPECT_GT(m.segment_normal[s].dot(inward), 0.0);
+  }
+  for (std::size_t v = 0; v < m.n_vertices(); ++v) {
+    const bool corner = (m.vertex[v] - Vec2(0.5, 0.5)).cwiseAbs().minCoeff() > 0.49;
+    EXPECT_NEAR(m.vertex_angle[v], corner ? kPi / 2 : kPi, 1e-12);
+    volume += m.vertex_volume[v];
+  }
+  // 9 x 9 free particles of dr^2 plus the vertices fill the box exactly.
+  EXPECT_NEAR(volume + 81 * dr * dr, 1.0, 1e-12);
+}
+
+TEST(BoundaryMesh2D, OpenPolylinesJoinIntoALoop) {
+  const auto m = build_boundary_mesh_2d(
+      std::vector{line("bottom", {{0, 0}, {2, 0}, {2, 1}}, false), line("top", {{2, 1}, {0, 1}, {0, 0}}, false)}, 0.25,
+      "t");
+  EXPECT_EQ(m.n_vertices(), m.n_segments());
+  for (const auto& [in, out] : m.vertex_segments) {
+    EXPECT_GE(in, 0);
+    EXPECT_GE(out, 0);
+  }
+  const auto reentrant = build_boundary_mesh_2d(
+      std::vector{line("L", {{0, 0}, {1, 0}, {1, 0.5}, {0.5, 0.5}, {0.5, 1}, {0, 1}}, true)}, 0.1, "t");
+  int n_reentrant = 0;
+  for (double theta : reentrant.vertex_angle) n_reentrant += std::abs(theta - 1.5 * kPi) < 1e-12;
+  EXPECT_EQ(n_reentrant, 1);
+}
+
+TEST(BoundaryMesh2D, RejectsSelfIntersection) {
+  const auto msg = error_of({line("bowtie", {{0, 0}, {1, 1}, {1, 0}, {0, 1}}, true)}, 0.1);
+  EXPECT_NE(msg.find("scene.toml: boundary 'bowtie'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("crosses"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("(0.5, 0.5)"), std::string::npos) << msg;
+}
+
+TEST(BoundaryMesh2D, RejectsCrossingPolylines) {
+  const auto msg = error_of({line("a", {{0, 0}, {1, 0}, {1, 1}, {0, 1}}, true),
+                             line("b", {{0.5, 0.5}, {1.5, 0.5}, {1.5, 0.7}}, true)},
+                            0.1);
+  EXPECT_NE(msg.find("crosses"), std::string::npos) << msg;
+}
+
+TEST(BoundaryMesh2D, RejectsGapNamingBothEnds) {
+  const auto msg = error_of(
+      {line("bottom", {{0, 0}, {2, 0}, {2, 1}}, false), line("top", {{2, 1.01}, {0, 1}, {0, 0}}, false)}, 0.25);
+  EXPECT_NE(msg.find("a gap"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("(2, 1)"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("'top'"), std::string::npos) << msg;
+}
+
+TEST(BoundaryMesh2D, RejectsReversedPolyline) {
+  const auto msg = error_of(
+      {line("bottom", {{0, 0}, {2, 0}, {2, 1}}, false), line("top", {{0, 0}, {0, 1}, {2, 1}}, false)}, 0.25);
+  EXPECT_NE(msg.find("reversed"), std::string::npos) << msg;
+}
+
+TEST(BoundaryMesh2D, RejectsLongUnrefinedSegmentAndRepeatedPoint) {
+  const auto long_msg = error_of({line("coarse", {{0, 0}, {1, 0}, {1, 0.1}, {0, 0.1}}, true, false)}, 0.1);
+  EXPECT_NE(long_msg.find("segment 0"), std::string::npos) << long_msg;
+  EXPECT_NE(long_msg.find("1.5 dr"), std::string::npos) << long_msg;
+  const auto repeat_msg = error_of({line("dup", {{0, 0}, {1, 0}, {1, 0}, {1, 1}}, true)}, 0.1);
+  EXPECT_NE(repeat_msg.find("repeats"), std::string::npos) << repeat_msg;
+}
+
+}  // namespace
+}  // namespace sluice

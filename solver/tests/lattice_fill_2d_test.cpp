@@ -1,0 +1,73 @@
+// Lattice filling: counts, clipping to the boundaries, distance to walls, reversed loops.
+#include "lattice_fill_2d.hpp"
+
+#include <gtest/gtest.h>
+
+#include "input_error.hpp"
+#include "neighbour_list.hpp"
+
+namespace sluice {
+namespace {
+
+BoundaryMesh2D box_mesh(double dr, bool reversed = false) {
+  std::vector<Vec2> pts = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  if (reversed) std::reverse(pts.begin(), pts.end());
+  return build_boundary_mesh_2d(std::vector<PolylineSpec>{{"walls", pts, true, BoundaryKind::wall, true}}, dr, "s.toml");
+}
+
+const std::vector<FluidRegionSpec> kUnitBox = {{"water", {{0, 0}, {1, 0}, {1, 1}, {0, 1}}}};
+
+TEST(LatticeFill2D, FillsTheInteriorOfABox) {
+  const auto pts = fill_fluid_2d(kUnitBox, box_mesh(0.1), 0.1, {}, "s.toml");
+  EXPECT_EQ(pts.size(), 81u);
+}
+
+TEST(LatticeFill2D, ClipsARegionLargerThanTheWallsAndKeepsHalfDrFromInclinedWalls) {
+  const double dr = 0.05;
+  const std::vector<Vec2> tri = {{0, 0}, {1, 0}, {0, 0.7}};
+  const auto mesh = build_boundary_mesh_2d(std::vector<PolylineSpec>{{"t", tri, true, BoundaryKind::wall, true}}, dr, "s");
+  const std::vector<FluidRegionSpec> big = {{"w", {{-1, -1}, {2, -1}, {2, 2}, {-1, 2}}}};
+  const auto pts = fill_fluid_2d(big, mesh, dr, {}, "s");
+  ASSERT_FALSE(pts.empty());
+  for (const auto& p : pts) {
+    EXPECT_GT(p.x(), 0.0);
+    EXPECT_GT(p.y(), 0.0);
+    EXPECT_LT(p.x() / 1.0 + p.y() / 0.7, 1.0);
+    for (std::size_t s = 0; s < mesh.n_segments(); ++s) {
+      EXPECT_GE(distance_to_segment(p, mesh.segment_start(s), mesh.segment_end(s)), 0.5 * dr * (1 - 1e-9));
+    }
+  }
+  // Free particles plus the vertices' wall strip hold the triangle's area: the dr/2 threshold
+  // makes the lattice's random offset from an inclined wall cancel on average (2% here).
+  double vertex_volume = 0.0;
+  for (double v : mesh.vertex_volume) vertex_volume += v;
+  EXPECT_NEAR(pts.size() * dr * dr + vertex_volume, 0.35, 0.35 * 0.02);
+}
+
+TEST(LatticeFill2D, RejectsAReversedLoop) {
+  try {
+    fill_fluid_2d(kUnitBox, box_mesh(0.1, true), 0.1, {}, "s.toml");
+    FAIL() << "a clockwise outer loop must be rejected";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("s.toml"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("'walls'"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("clockwise"), std::string::npos);
+  }
+}
+
+TEST(LatticeFill2D, PerturbationStaysWithinItsBound) {
+  LatticeOptions options;
+  options.perturbation = 0.2;
+  const auto regular = fill_fluid_2d(kUnitBox, box_mesh(0.1), 0.1, {}, "s");
+  const auto moved = fill_fluid_2d(kUnitBox, box_mesh(0.1), 0.1, options, "s");
+  ASSERT_EQ(regular.size(), moved.size());
+  double max_shift = 0.0;
+  for (std::size_t i = 0; i < moved.size(); ++i) max_shift = std::max(max_shift, (moved[i] - regular[i]).cwiseAbs().maxCoeff());
+  EXPECT_LE(max_shift, 0.2 * 0.1);
+  EXPECT_GT(max_shift, 0.1 * 0.1);
+  options.perturbation = 0.3;
+  EXPECT_THROW(fill_fluid_2d(kUnitBox, box_mesh(0.1), 0.1, options, "s"), InputError);
+}
+
+}  // namespace
+}  // namespace sluice

@@ -1,0 +1,70 @@
+// Scene reading: defaults recorded, overrides applied, and every kind of bad input named.
+#include "scene.hpp"
+
+#include <gtest/gtest.h>
+
+#include "input_error.hpp"
+
+namespace sluice {
+namespace {
+
+const std::string kScene = R"(
+title = "box"
+[numerics]
+dr = 0.05
+[[boundary]]
+name = "walls"
+shape = "box"
+min = [0, 0]
+max = [1, 1]
+[[fluid]]
+name = "water"
+box = { min = [0, 0], max = [1, 1] }
+[operator_check]
+field = "sin_cos"
+wavenumber = [2.0, 3]
+)";
+
+std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    parse_scene(text, "case.toml", overrides);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Scene, ReadsAndRecordsDefaults) {
+  const auto s = parse_scene(kScene, "case.toml");
+  EXPECT_DOUBLE_EQ(s.numerics.dr, 0.05);
+  EXPECT_DOUBLE_EQ(s.numerics.h_over_dr, 2.0);
+  ASSERT_EQ(s.boundaries.size(), 1u);
+  EXPECT_EQ(s.boundaries[0].points.size(), 4u);
+  EXPECT_NE(s.resolved_toml.find("h_over_dr = 2"), std::string::npos) << s.resolved_toml;
+  EXPECT_NE(s.resolved_toml.find("perturbation = 0"), std::string::npos) << s.resolved_toml;
+  // The resolved scene reads back to the same scene.
+  const auto again = parse_scene(s.resolved_toml, "resolved.toml");
+  EXPECT_EQ(again.resolved_toml, s.resolved_toml);
+}
+
+TEST(Scene, AppliesOverrides) {
+  const auto s = parse_scene(kScene, "case.toml", {"numerics.dr=0.02", "numerics.h_over_dr=3", "boundary.0.name=outer"});
+  EXPECT_DOUBLE_EQ(s.numerics.dr, 0.02);
+  EXPECT_DOUBLE_EQ(s.numerics.h_over_dr, 3.0);
+  EXPECT_EQ(s.boundaries[0].name, "outer");
+}
+
+TEST(Scene, NamesTheKeyOfBadInput) {
+  EXPECT_NE(error_of(kScene, {"numerics.dx=0.1"}).find("unknown key 'numerics.dx'"), std::string::npos);
+  EXPECT_NE(error_of(kScene, {"numerics.dr=-1"}).find("'numerics.dr' = -1"), std::string::npos);
+  EXPECT_NE(error_of(kScene, {"numerics.dr=\"a\""}).find("'numerics.dr' must be a number"), std::string::npos);
+  EXPECT_NE(error_of(kScene, {"boundary.0.shape=circle"}).find("'boundary.0.shape'"), std::string::npos);
+  EXPECT_NE(error_of(kScene, {"operator_check.field=cubic"}).find("'operator_check.field'"), std::string::npos);
+  EXPECT_NE(error_of("[numerics]\ndr = 0.1\n").find("'boundary' is missing"), std::string::npos);
+  const auto malformed = error_of("[numerics\ndr = 1");
+  EXPECT_NE(malformed.find("case.toml:1"), std::string::npos) << malformed;
+  EXPECT_NE(malformed.find("malformed TOML"), std::string::npos) << malformed;
+}
+
+}  // namespace
+}  // namespace sluice

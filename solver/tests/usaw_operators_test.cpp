@@ -1,0 +1,149 @@
+// USAW operators (eqs 5, 9, 10, 12): exactness on constant and linear fields, antisymmetry of the
+// pair terms, and one implementation for scalar and vector fields.
+#include "usaw_operators.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "lattice_fill_2d.hpp"
+#include "usaw_discretisation_2d.hpp"
+
+namespace sluice {
+namespace {
+
+UsawDiscretisation2D square(double dr, double h_over_dr, double perturbation = 0.0) {
+  const std::vector<PolylineSpec> walls = {{"walls", {{0, 0}, {1, 0}, {1, 1}, {0, 1}}, true, BoundaryKind::wall, true}};
+  const std::vector<FluidRegionSpec> water = {{"water", {{0, 0}, {1, 0}, {1, 1}, {0, 1}}}};
+  auto mesh = build_boundary_mesh_2d(walls, dr, "t");
+  LatticeOptions options;
+  options.perturbation = perturbation;
+  const auto fluid = fill_fluid_2d(water, mesh, dr, options, "t");
+  return make_usaw_discretisation_2d(std::move(mesh), fluid, dr, dr * h_over_dr, "t");
+}
+
+bool bulk(const UsawDiscretisation2D& d, std::size_t a) {
+  return d.particles.kind[a] == ParticleKind::free && d.segment_pairs.of(a).empty();
+}
+
+template <class F>
+std::vector<double> sample(const UsawDiscretisation2D& d, F&& f) {
+  std::vector<double> out(d.particles.size());
+  for (std::size_t a = 0; a < out.size(); ++a) out[a] = f(d.particles.position[a]);
+  return out;
+}
+
+TEST(UsawOperators, ConstantsGiveZeroGradientDivergenceAndLaplacian) {
+  const auto d = square(0.05, 2.0);
+  const auto u = d.view();
+  const std::vector<double> one(d.particles.size(), 1.0), one_s(d.mesh.n_segments(), 1.0), zero_s(d.mesh.n_segments(), 0.0);
+  const std::vector<Vec2> c(d.particles.size(), Vec2(0.3, -1.2)), c_s(d.mesh.n_segments(), Vec2(0.3, -1.2));
+  for (std::size_t a = 0; a < d.particles.size(); ++a) {
+    if (d.particles.kind[a] != ParticleKind::free) continue;
+    // G-, D and L of a constant vanish identically: every pair and boundary term is zero.
+    EXPECT_EQ((gradient_minus<2, double>(u, one, one_s, a).norm()), 0.0);
+    EXPECT_EQ(divergence<2>(u, c, c_s, a), 0.0);
+    EXPECT_EQ((laplacian<2, double>(u, one, zero_s, a)), 0.0);
+    // G+ of a constant vanishes in the bulk by the lattice's symmetry.
+    if (bulk(d, a)) {
+      EXPECT_NEAR((gradient_plus<2, double>(u, one, one_s, a).norm()), 0.0, 1e-10);
+    }
+  }
+}
+
+TEST(UsawOperators, LinearFieldsInTheBulk) {
+  const auto d = square(0.025, 2.0);
+  const auto u = d.view();
+  const Vec2 g(0.7, -0.4);
+  const auto phi = sample(d, [&](const Vec2& x) { return g.dot(x); });
+  const std::vector<double> phi_s(d.mesh.n_segments(), 0.0), dn_s(d.mesh.n_segments(), 0.0);
+  Mat<2> M;
+  M << 0.5, 1.5, -0.25, 2.0;
+  std::vector<Vec2> A(d.particles.size());
+  for (std::size_t a = 0; a < A.size(); ++a) A[a] = M * d.particles.position[a];
+  const std::vector<Vec2> A_s(d.mesh.n_segments(), Vec2::Zero());
+  int n_bulk = 0;
+  for (std::size_t a = 0; a < d.particles.size(); ++a) {
+    if (!bulk(d, a)) continue;
+    ++n_bulk;
+    // L of a linear field: the pair terms are odd on the lattice and cancel.
+    EXPECT_NEAR((laplacian<2, double>(u, phi, dn_s, a)), 0.0, 1e-9);
+    // D and G of a linear field equal tr(M) and g times the lattice moment
+    // m = -(1/2) sum_b V_b w'(r_ab) r_ab, computed here directly; m -> 1 as h/dr grows.
+    double m = 0.0;
+    for (int b : d.particle_pairs.of(a)) {
+      const Vec2 r = d.particles.position[a] - d.particles.position[b];
+      m -= 0.5 * d.particles.volume[b] * d.kernel.dw_over_r(r.norm()) * r.squaredNorm();
+    }
+    EXPECT_NEAR(m, 1.0, 2e-3);
+    EXPECT_NEAR(divergence<2>(u, A, A_s, a), M.trace() * m, 1e-10);
+    EXPECT_NEAR((gradient_minus<2, double>(u, phi, phi_s, a) - m * g).norm(), 0.0, 1e-10);
+    EXPECT_NEAR((gradient_plus<2, double>(u, phi, phi_s, a) - m * g).norm(), 0.0, 1e-10);
+  }
+  EXPECT_GT(n_bulk, 100);
+}
+
+TEST(UsawOperators, PairTermsAreAntisymmetric) {
+  // sum_a V_a (pair part)_a = 0 for G+ and for L with the arithmetic-mean B, for any field.
+  const auto d = square(0.05, 1.7, 0.2);
+  const auto u = d.view();
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> r(-1.0, 1.0);
+  std::vector<double> A(d.particles.size()), B(d.particles.size());
+  for (std::size_t a = 0; a < A.size(); ++a) A[a] = r(rng), B[a] = 1.5 + r(rng);
+  Vec2 grad_sum = Vec2::Zero();
+  double lap_sum = 0.0, scale = 0.0;
+  for (std::size_t a = 0; a < d.particles.size(); ++a) {
+    const Vec2 g = d.particles.volume[a] * gradient_plus_pairs<2, double>(u, A, a);
+    const double l = d.particles.volume[a] * laplacian_pairs<2, double>(u, B, A, a);
+    grad_sum += g;
+    lap_sum += l;
+    scale += std::abs(l);
+  }
+  EXPECT_NEAR(grad_sum.norm(), 0.0, 1e-12 * scale);
+  EXPECT_NEAR(lap_sum, 0.0, 1e-12 * scale);
+  EXPECT_GT(scale, 1.0);
+}
+
+TEST(UsawOperators, VectorFieldsUseTheScalarFormulaPerComponent) {
+  const auto d = square(0.05, 2.0);
+  const auto u = d.view();
+  const auto fx = sample(d, [](const Vec2& x) { return std::sin(3 * x.x()) * x.y(); });
+  const auto fy = sample(d, [](const Vec2& x) { return x.x() * x.x() - x.y(); });
+  std::vector<Vec2> f(fx.size());
+  for (std::size_t a = 0; a < f.size(); ++a) f[a] = {fx[a], fy[a]};
+  std::vector<double> nx(d.mesh.n_segments()), ny(d.mesh.n_segments());
+  std::vector<Vec2> n(d.mesh.n_segments());
+  for (std::size_t s = 0; s < n.size(); ++s) nx[s] = 0.1 * s, ny[s] = -0.2 * s, n[s] = {nx[s], ny[s]};
+  for (std::size_t a = 0; a < d.particles.size(); a += 7) {
+    const Vec2 lv = laplacian<2, Vec2>(u, f, n, a);
+    EXPECT_NEAR(lv.x(), (laplacian<2, double>(u, fx, nx, a)), 1e-12 * (1 + std::abs(lv.x())));
+    EXPECT_NEAR(lv.y(), (laplacian<2, double>(u, fy, ny, a)), 1e-12 * (1 + std::abs(lv.y())));
+    const Mat<2> gv = gradient_minus<2, Vec2>(u, f, n, a);
+    EXPECT_NEAR((gv.row(0).transpose() - gradient_minus<2, double>(u, fx, nx, a)).norm(), 0.0, 1e-12 * (1 + gv.norm()));
+    EXPECT_NEAR((gv.row(1).transpose() - gradient_minus<2, double>(u, fy, ny, a)).norm(), 0.0, 1e-12 * (1 + gv.norm()));
+  }
+}
+
+TEST(UsawOperators, NeumannDataEntersTheLaplacian) {
+  // phi = y near the bottom wall: exact Neumann data (dphi/dn = 1 on the bottom, n = +y) cancels
+  // the truncated pair sum; dropping it leaves an error of order |grad phi| / h.
+  const auto d = square(0.02, 2.0);
+  const auto u = d.view();
+  const auto phi = sample(d, [](const Vec2& x) { return x.y(); });
+  std::vector<double> exact(d.mesh.n_segments()), none(d.mesh.n_segments(), 0.0);
+  for (std::size_t s = 0; s < exact.size(); ++s) exact[s] = Vec2(0, 1).dot(d.mesh.segment_normal[s]);
+  double err_exact = 0.0, err_none = 0.0;
+  for (std::size_t a = 0; a < d.particles.size(); ++a) {
+    const auto x = d.particles.position[a];
+    if (d.particles.kind[a] != ParticleKind::free || x.x() < 0.3 || x.x() > 0.7 || x.y() > 0.3) continue;
+    err_exact = std::max(err_exact, std::abs(laplacian<2, double>(u, phi, exact, a)));
+    err_none = std::max(err_none, std::abs(laplacian<2, double>(u, phi, none, a)));
+  }
+  const double h = d.kernel.h();
+  EXPECT_GT(err_none, 1.0 / h);
+  EXPECT_LT(err_exact, 0.1 * err_none);
+}
+
+}  // namespace
+}  // namespace sluice

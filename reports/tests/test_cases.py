@@ -1,0 +1,78 @@
+"""Every case's quick tier through the same evaluation code as the report, and the harness's
+handling of broken cases."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from sluice_vv.cases import case_folders
+from sluice_vv.context import Context
+from sluice_vv.runner import Runner
+from sluice_vv.suite import run_case
+
+ROOT = Path(__file__).resolve().parents[2]
+SLUICE = ROOT / "build" / "solver" / "sluice"
+
+
+@pytest.fixture(scope="session")
+def runner(tmp_path_factory) -> Runner:
+    if not SLUICE.is_file():
+        pytest.fail(f"{SLUICE} is missing: build first (bash .ci/test does)")
+    return Runner(SLUICE, tmp_path_factory.mktemp("runs"), jobs=2)
+
+
+def context(tmp_path: Path, runner: Runner):
+    return lambda case: Context("quick", runner, tmp_path)
+
+
+@pytest.mark.parametrize("folder", case_folders(ROOT), ids=lambda f: f.name)
+def test_quick_tier_passes(folder: Path, runner: Runner, tmp_path: Path) -> None:
+    result = run_case(folder, context(tmp_path, runner))
+    failures = [f"{c.name}: measured {c.measured} expected {c.expected} {c.detail}" for c in result.checks if not c.passed]
+    assert not failures, "\n".join(failures)
+    assert result.checks
+
+
+def write_case(root: Path, text: str, evaluator: str = "TABLES = set()\ndef evaluate(case, ctx):\n    return None\n") -> Path:
+    folder = root / "verification" / "broken"
+    folder.mkdir(parents=True)
+    (folder / "scene.toml").write_text("[numerics]\ndr = 0.1\n")
+    (folder / "case.toml").write_text(text)
+    (folder / "evaluate.py").write_text(evaluator)
+    return folder
+
+
+CASE_HEADER = '[case]\nname = "broken"\nkind = "verification"\nclaim = "x"\nscenes = ["scene.toml"]\n'
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        (CASE_HEADER + "colour = 1\n", "unknown key 'colour'"),
+        (CASE_HEADER.replace("scene.toml", "missing.toml"), "scene 'missing.toml' does not exist"),
+        (CASE_HEADER.replace('kind = "verification"\n', ""), "key 'kind' is missing"),
+        ("[case\n", "malformed TOML"),
+    ],
+)
+def test_broken_case_is_a_failure_naming_the_file(tmp_path: Path, runner: Runner, text: str, message: str) -> None:
+    folder = write_case(tmp_path, text)
+    result = run_case(folder, context(tmp_path, runner))
+    assert [c.passed for c in result.checks] == [False]
+    assert message in result.checks[0].detail
+    assert "case.toml" in result.checks[0].detail
+
+
+def test_crashing_or_empty_evaluator_is_a_failure(tmp_path: Path, runner: Runner) -> None:
+    folder = write_case(tmp_path, CASE_HEADER, "TABLES = set()\ndef evaluate(case, ctx):\n    raise RuntimeError('boom')\n")
+    result = run_case(folder, context(tmp_path, runner))
+    assert [c.passed for c in result.checks] == [False]
+    assert "boom" in result.checks[0].detail
+
+
+def test_evaluator_without_checks_is_a_failure(tmp_path: Path, runner: Runner) -> None:
+    folder = write_case(tmp_path, CASE_HEADER)
+    result = run_case(folder, context(tmp_path, runner))
+    assert [c.passed for c in result.checks] == [False]
+    assert "no check" in result.checks[0].detail

@@ -1,0 +1,94 @@
+"""Runs the Sluice V&V suite at one tier and writes the report.
+
+    /usr/bin/python3 reports/vv.py --tier quick --build build --out vv_report
+
+Cases are the folders under verification/ and validation/ that hold a case.toml. Exit status is
+0 when every check passes, 1 when any check fails (a broken case counts as failed).
+"""
+
+from __future__ import annotations
+
+import sys
+
+try:
+    import matplotlib  # noqa: F401
+    import numpy  # noqa: F401
+except ImportError as missing:
+    sys.exit(
+        f"vv.py: the interpreter {sys.executable} has no module '{missing.name}'. Run the suite "
+        "with /usr/bin/python3 after `apt-get install python3-numpy python3-matplotlib` "
+        "(the README's command does both)."
+    )
+
+import argparse
+import os
+import platform
+import subprocess
+import time
+from datetime import datetime, timezone
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from sluice_vv.cases import TIERS, case_folders  # noqa: E402
+from sluice_vv.context import Context  # noqa: E402
+from sluice_vv.report import Header, write_report  # noqa: E402
+from sluice_vv.runner import Runner  # noqa: E402
+from sluice_vv.suite import run_case  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def solver_identity(sluice: Path) -> tuple[str, str, str]:
+    """(version, compiler, build type) as printed by `sluice version`."""
+    line = subprocess.run([str(sluice), "version"], capture_output=True, text=True, check=True).stdout.strip()
+    # "sluice 0.1.0 (abc123) (GNU 12.2.0, Release)"
+    head, _, tail = line.rpartition(" (")
+    compiler, _, build_type = tail.rstrip(")").partition(", ")
+    return head.removeprefix("sluice "), compiler, build_type
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--tier", choices=TIERS, default="quick")
+    parser.add_argument("--build", type=Path, default=ROOT / "build")
+    parser.add_argument("--out", type=Path, default=ROOT / "vv_report")
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    parser.add_argument("--case", action="append", default=[], help="run only these case folders")
+    args = parser.parse_args()
+
+    start = time.monotonic()
+    sluice = args.build / "solver" / "sluice"
+    runner = Runner(sluice, args.out / "runs", args.jobs)
+    version, compiler, build_type = solver_identity(sluice)
+
+    def ctx_for(case):
+        figure_dir = args.out / "cases" / case.name
+        figure_dir.mkdir(parents=True, exist_ok=True)
+        return Context(args.tier, runner, figure_dir)
+
+    folders = case_folders(ROOT)
+    if args.case:
+        folders = [f for f in folders if f.name in args.case]
+    results = []
+    for folder in folders:
+        print(f"[{args.tier}] {folder.relative_to(ROOT)}", flush=True)
+        results.append(run_case(folder, ctx_for))
+    header = Header(
+        version=version,
+        compiler=compiler,
+        build_type=build_type,
+        machine=f"{platform.node()} ({os.cpu_count()} cores, {platform.machine()})",
+        date=datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+        tier=args.tier,
+        total_wall_time_s=time.monotonic() - start,
+    )
+    counts = write_report(args.out, header, results)
+    n_failed = counts["n_failed"]
+    print(f"report: {args.out / 'report.html'}")
+    print(f"V&V {args.tier}: {counts['n_checks'] - n_failed} passed, {n_failed} failed")
+    return 1 if n_failed or not results else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

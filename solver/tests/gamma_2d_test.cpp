@@ -105,10 +105,15 @@ TEST(Gamma2D, VertexValueIsThetaOverTwoPi) {
     if ((m.vertex[v] - Vec2(1.0, 0.0)).norm() < 1e-12) {
       EXPECT_NEAR(gamma_vertex_2d(static_cast<int>(v), m, all_segments(m), h), 0.25, 1e-12);
     }
-    if ((m.vertex[v] - Vec2(0.25, 0.0)).norm() < 1e-12) {
+    if ((m.vertex[v] - Vec2(0.25, 0.0)).norm() < 1e-12) {  // flat wall
       EXPECT_NEAR(gamma_vertex_2d(static_cast<int>(v), m, all_segments(m), h), 0.5, 1e-12);
     }
   }
+}
+
+TEST(Gamma2D, AcuteWedgeApexIsThetaOverTwoPi) {
+  const auto m = mesh_of(kWedge, dr);
+  EXPECT_NEAR(gamma_vertex_2d(0, m, all_segments(m), h), 1.0 / 12.0, 1e-12);  // 30 degrees
 }
 
 TEST(Gamma2D, GradientMagnitudeMatchesLineQuadrature) {

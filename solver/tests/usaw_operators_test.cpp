@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <iostream>
 #include <random>
 
 #include "lattice_fill_2d.hpp"
@@ -123,6 +124,41 @@ TEST(UsawOperators, VectorFieldsUseTheScalarFormulaPerComponent) {
     EXPECT_NEAR((gv.row(0).transpose() - gradient_minus<2, double>(u, fx, nx, a)).norm(), 0.0, 1e-12 * (1 + gv.norm()));
     EXPECT_NEAR((gv.row(1).transpose() - gradient_minus<2, double>(u, fy, ny, a)).norm(), 0.0, 1e-12 * (1 + gv.norm()));
   }
+}
+
+// Near walls the boundary terms carry the truncated part of the kernel: G+ of a constant is
+// 2 (sum_b V_b grad w_ab - grad gamma_a) / gamma_a, the (small) mismatch of the particle sum with
+// the exact boundary integral, and D, G- of linear fields keep only lattice errors.
+TEST(UsawOperators, BoundaryTermsBalanceTheTruncatedSums) {
+  const auto d = square(0.02, 2.0);
+  const auto u = d.view();
+  const std::vector<double> one(d.particles.size(), 1.0), one_s(d.mesh.n_segments(), 1.0);
+  Mat<2> M;
+  M << 0.5, 1.5, -0.25, 2.0;
+  std::vector<Vec2> A(d.particles.size()), A_s(d.mesh.n_segments());
+  std::vector<double> phi(d.particles.size()), phi_s(d.mesh.n_segments());
+  const Vec2 g(0.7, -0.4);
+  for (std::size_t a = 0; a < A.size(); ++a) A[a] = M * d.particles.position[a], phi[a] = g.dot(d.particles.position[a]);
+  for (std::size_t s = 0; s < A_s.size(); ++s) A_s[s] = M * d.mesh.segment_midpoint(s), phi_s[s] = g.dot(d.mesh.segment_midpoint(s));
+  double worst_gplus = 0.0, worst_div = 0.0, worst_gminus = 0.0;
+  for (std::size_t a = 0; a < d.particles.size(); ++a) {
+    if (d.particles.kind[a] != ParticleKind::free || bulk(d, a)) continue;
+    Vec2 grad_gamma = Vec2::Zero();
+    for (std::size_t k = d.segment_pairs.offset[a]; k < d.segment_pairs.offset[a + 1]; ++k) grad_gamma += d.grad_gamma[k];
+    const double scale = 2.0 * grad_gamma.norm() / d.particles.gamma[a];
+    if (scale * d.kernel.h() < 0.1) continue;
+    worst_gplus = std::max(worst_gplus, gradient_plus<2, double>(u, one, one_s, a).norm() / scale);
+    worst_div = std::max(worst_div, std::abs(divergence<2>(u, A, A_s, a) - M.trace()) / M.trace());
+    worst_gminus = std::max(worst_gminus, (gradient_minus<2, double>(u, phi, phi_s, a) - g).norm() / g.norm());
+  }
+  // The particle sum misses the exact integral by a lattice error, a fraction of the boundary
+  // term it cancels (18% at the worst corner particle here); a wrong sign would make it 2.
+  EXPECT_LT(worst_gplus, 0.5);
+  // No zero-order term: a few percent of lattice error (2-3% here); a wrong sign gives O(1).
+  EXPECT_LT(worst_div, 0.1);
+  EXPECT_LT(worst_gminus, 0.1);
+  std::cout << "worst relative wall-layer errors: G+(1) " << worst_gplus << ", D(Mx) " << worst_div
+            << ", G-(g.x) " << worst_gminus << "\n";
 }
 
 TEST(UsawOperators, NeumannDataEntersTheLaplacian) {

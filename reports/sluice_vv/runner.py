@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 import shutil
 import subprocess
 from concurrent.futures import ThreadPoolExecutor
@@ -74,7 +75,9 @@ class Runner:
         args = [str(self.sluice), request.command, str(request.scene), "--out", str(folder)]
         for o in request.overrides:
             args += ["--set", o]
-        proc = subprocess.run(args, capture_output=True, text=True)
+        # Parallel runs share the cores: give each its share of OpenMP threads.
+        env = dict(os.environ, OMP_NUM_THREADS=str(max(1, (os.cpu_count() or 1) // self.jobs)))
+        proc = subprocess.run(args, capture_output=True, text=True, env=env)
         summary = json.loads(summary_path.read_text()) if summary_path.is_file() else {}
         if proc.returncode != 0 and summary.get("status") == "ok":
             summary["status"] = "failed"

@@ -15,6 +15,9 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(GTest REQUIRED)
+# FindHDF5 compiles a C test program to find the C library, so C must be enabled for it.
+enable_language(C)
+find_package(HDF5 REQUIRED COMPONENTS C)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 

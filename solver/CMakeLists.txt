@@ -13,15 +13,28 @@ add_library(sluice_core
   src/boundary_mesh_2d.cpp
   src/gamma_2d.cpp
   src/lattice_fill_2d.cpp
+  src/linear_solver.cpp
   src/manufactured_field.cpp
   src/operator_check.cpp
   src/scene.cpp
   src/run_summary.cpp
   src/usaw_discretisation_2d.cpp
+  src/projection_step_2d.cpp
+  src/probes_2d.cpp
+  src/flow_run_2d.cpp
+  src/snapshot_writer.cpp
+  src/checkpoint.cpp
 )
 target_include_directories(sluice_core PUBLIC src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(sluice_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+# HDF5 (snapshots, checkpoints) stays private: only snapshot_writer.cpp and checkpoint.cpp use it.
+target_link_libraries(sluice_core PRIVATE HDF5::HDF5)
+# UMFPACK (SuiteSparse) is the direct PPE solver; Debian keeps its headers in include/suitesparse.
+find_library(UMFPACK_LIBRARY umfpack REQUIRED)
+find_path(UMFPACK_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
+target_include_directories(sluice_core PRIVATE ${UMFPACK_INCLUDE_DIR})
+target_link_libraries(sluice_core PRIVATE ${UMFPACK_LIBRARY})
 target_compile_definitions(sluice_core PUBLIC SLUICE_CXX_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
   SLUICE_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 
@@ -33,11 +46,16 @@ add_executable(sluice_unit_tests
   tests/cell_list_test.cpp
   tests/gamma_2d_test.cpp
   tests/lattice_fill_2d_test.cpp
+  tests/linear_solver_test.cpp
   tests/scene_test.cpp
   tests/usaw_operators_test.cpp
   tests/wendland_kernel_test.cpp
+  tests/snapshot_writer_test.cpp
+  tests/checkpoint_test.cpp
+  tests/flow_run_2d_test.cpp
 )
-target_link_libraries(sluice_unit_tests PRIVATE sluice_core GTest::gtest_main tomlplusplus::tomlplusplus)
+target_link_libraries(sluice_unit_tests PRIVATE sluice_core GTest::gtest_main tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+target_link_libraries(sluice_unit_tests PRIVATE HDF5::HDF5)
 target_compile_definitions(sluice_unit_tests PRIVATE SLUICE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 include(GoogleTest)
 gtest_discover_tests(sluice_unit_tests DISCOVERY_TIMEOUT 60)

@@ -1,9 +1,16 @@
-// The sluice command line: `sluice operators SCENE --out DIR [--set key=value ...]` and
-// `sluice version`. Bad input ends with one message naming the file, key and value, and exit 2.
+// The sluice command line:
+//   sluice run SCENE --out DIR [--set key=value ...] [--restart]   a flow run
+//   sluice operators SCENE --out DIR [--set key=value ...]         USAW operator check
+//   sluice version
+// Bad input ends with one message naming the file, key and value, and exit 2; a run that fails
+// (PPE divergence, NaN, a particle leaving the domain) exits 3 keeping its output.
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>
 
+#include "flow_run_2d.hpp"
 #include "input_error.hpp"
 #include "operator_check.hpp"
 #include "run_summary.hpp"
@@ -17,12 +24,17 @@ int main(int argc, char** argv) {
   auto* version = app.add_subcommand("version", "print the version and build");
   auto* operators = app.add_subcommand(
       "operators", "evaluate the USAW operators on a manufactured field (verification)");
+  auto* run = app.add_subcommand("run", "run a flow scene to its end time");
   std::string scene_path;
   std::filesystem::path out_dir;
   std::vector<std::string> overrides;
-  operators->add_option("scene", scene_path, "scene file (TOML)")->required()->check(CLI::ExistingFile);
-  operators->add_option("--out", out_dir, "output folder")->required();
-  operators->add_option("--set", overrides, "override a scene key: key.path=value");
+  bool restart = false;
+  for (auto* sub : {operators, run}) {
+    sub->add_option("scene", scene_path, "scene file (TOML)")->required()->check(CLI::ExistingFile);
+    sub->add_option("--out", out_dir, "output folder")->required();
+    sub->add_option("--set", overrides, "override a scene key: key.path=value");
+  }
+  run->add_flag("--restart", restart, "continue from OUT/checkpoint.h5");
 
   CLI11_PARSE(app, argc, argv);
 
@@ -34,8 +46,12 @@ int main(int argc, char** argv) {
   const sluice::RunCost cost;
   try {
     const auto scene = sluice::read_scene(scene_path, overrides);
-    sluice::run_operator_check(scene, out_dir);
-    return 0;
+    if (operators->parsed()) {
+      sluice::run_operator_check(scene, out_dir);
+      return 0;
+    }
+    if (!scene.flow) throw sluice::InputError(scene_path + ": key 'time' is missing (needed by `sluice run`)");
+    return sluice::run_flow_2d(scene, {out_dir, restart, static_cast<bool>(isatty(STDERR_FILENO))});
   } catch (const std::exception& e) {
     const bool input = dynamic_cast<const sluice::InputError*>(&e) != nullptr;
     std::cerr << "sluice: error: " << e.what() << "\n";

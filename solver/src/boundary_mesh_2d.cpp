@@ -127,7 +127,7 @@ std::vector<Vec2> refined_points(const PolylineSpec& line, double dr) {
 
 // For each open polyline, the polyline whose start its end joins.
 std::vector<int> find_successors(std::span<const PolylineSpec> polylines, double tol,
-                                 std::string_view source) {
+                                 std::string_view source, const Periodicity<2>& periodicity) {
   const std::size_t n = polylines.size();
   std::vector<int> successor(n, -1);
   auto front = [&](std::size_t i) { return polylines[i].points.front(); };
@@ -140,11 +140,14 @@ std::vector<int> find_successors(std::span<const PolylineSpec> polylines, double
       double nearest = std::numeric_limits<double>::infinity();
       std::optional<std::size_t> nearest_line;
       for (std::size_t j = 0; j < n; ++j) {
-        if (polylines[j].closed || j == i) continue;
+        if (polylines[j].closed) continue;
         const Vec2 other_join = at_end ? front(j) : back(j);
         const Vec2 other_same = at_end ? back(j) : front(j);
-        if ((p - other_join).norm() < tol) joins.push_back(j);
-        if ((p - other_same).norm() < tol) reversed.push_back(j);
+        // A polyline joins itself only across a period (a wall along a periodic channel).
+        const bool across = (p - other_join).norm() >= tol;
+        if (periodicity.min_image(p - other_join).norm() < tol && (j != i || across)) joins.push_back(j);
+        if (j == i) continue;
+        if (periodicity.min_image(p - other_same).norm() < tol) reversed.push_back(j);
         for (const Vec2& q : {other_join, other_same}) {
           if ((p - q).norm() < nearest) nearest = (p - q).norm(), nearest_line = j;
         }
@@ -190,7 +193,7 @@ std::vector<Vec2> BoundaryMesh2D::segment_ends() const {
 }
 
 BoundaryMesh2D build_boundary_mesh_2d(std::span<const PolylineSpec> input, double dr,
-                                      std::string_view source) {
+                                      std::string_view source, const Periodicity<2>& periodicity) {
   if (!(dr > 0.0)) throw InputError(std::string(source) + ": dr must be positive");
   const double tol = 1e-6 * dr;
   // An open polyline whose last point repeats its first is a closed one.
@@ -203,7 +206,7 @@ BoundaryMesh2D build_boundary_mesh_2d(std::span<const PolylineSpec> input, doubl
     check_points(line, dr, source);
   }
   check_intersections(polylines, tol, source);
-  const auto successor = find_successors(polylines, tol, source);
+  const auto successor = find_successors(polylines, tol, source, periodicity);
 
   BoundaryMesh2D mesh;
   std::vector<std::vector<Vec2>> points(polylines.size());
@@ -223,8 +226,11 @@ BoundaryMesh2D build_boundary_mesh_2d(std::span<const PolylineSpec> input, doubl
       int v1 = first_vertex[i] + static_cast<int>(k + 1);
       if (polylines[i].closed && k + 1 == n_pts) v1 = first_vertex[i];
       if (!polylines[i].closed && k + 1 == n_seg) v1 = first_vertex[successor[i]];
-      const Vec2 e = mesh.vertex[v1] - mesh.vertex[v0];
+      const Vec2 p0 = points[i][k], p1 = points[i][(k + 1) % n_pts];
+      const Vec2 e = p1 - p0;
       mesh.segment_vertices.push_back({v0, v1});
+      mesh.segment_p0.push_back(p0);
+      mesh.segment_p1.push_back(p1);
       mesh.segment_length.push_back(e.norm());
       mesh.segment_normal.push_back(Vec2(-e.y(), e.x()) / e.norm());
       mesh.segment_kind.push_back(polylines[i].kind);

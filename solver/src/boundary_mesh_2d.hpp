@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include "periodicity.hpp"
 #include "vec.hpp"
 
 namespace sluice {
@@ -37,6 +38,9 @@ struct BoundaryMesh2D {
   std::vector<std::array<int, 2>> vertex_segments;  // {incoming, outgoing}
 
   std::vector<std::array<int, 2>> segment_vertices;
+  // End points as geometry: across a periodic boundary the end vertex is the start vertex of the
+  // next period, so p1 is its image, one period away.
+  std::vector<Vec2> segment_p0, segment_p1;
   std::vector<Vec2> segment_normal;  // unit, into the fluid
   std::vector<double> segment_length;
   std::vector<BoundaryKind> segment_kind;
@@ -45,15 +49,16 @@ struct BoundaryMesh2D {
 
   std::size_t n_vertices() const { return vertex.size(); }
   std::size_t n_segments() const { return segment_vertices.size(); }
-  Vec2 segment_start(std::size_t s) const { return vertex[segment_vertices[s][0]]; }
-  Vec2 segment_end(std::size_t s) const { return vertex[segment_vertices[s][1]]; }
+  Vec2 segment_start(std::size_t s) const { return segment_p0[s]; }
+  Vec2 segment_end(std::size_t s) const { return segment_p1[s]; }
   Vec2 segment_midpoint(std::size_t s) const { return 0.5 * (segment_start(s) + segment_end(s)); }
   std::vector<Vec2> segment_starts() const;
   std::vector<Vec2> segment_ends() const;
 };
 
-// source names the file the polylines came from, for error messages.
+// source names the file the polylines came from, for error messages. In a periodic direction an
+// end of a polyline may join a start one period away (a wall running along a periodic channel).
 BoundaryMesh2D build_boundary_mesh_2d(std::span<const PolylineSpec> polylines, double dr,
-                                      std::string_view source);
+                                      std::string_view source, const Periodicity<2>& periodicity = {});
 
 }  // namespace sluice

@@ -1,6 +1,7 @@
 // Uniform grid of cells over a point set, with the points sorted by cell (a counting sort).
 // Neighbour loops walk cells in memory order, which is what makes them fast (sorted data is
-// 5-7x faster to sweep than unsorted on this machine).
+// 5-7x faster to sweep than unsorted on this machine). In a periodic direction the grid spans
+// exactly one period (cells at least the search radius wide) and candidate cells wrap around.
 #pragma once
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "periodicity.hpp"
 #include "vec.hpp"
 
 namespace sluice {
@@ -18,7 +20,8 @@ namespace sluice {
 template <int Dim>
 class CellGrid {
  public:
-  CellGrid(std::span<const Vec<Dim>> points, double cell_size) : cell_size_(cell_size) {
+  CellGrid(std::span<const Vec<Dim>> points, double cell_size, const Periodicity<Dim>& periodicity = {})
+      : cell_size_(Vec<Dim>::Constant(cell_size)), periodicity_(periodicity) {
     if (!(cell_size > 0.0)) throw std::invalid_argument("CellGrid: cell size must be positive");
     Vec<Dim> lo = Vec<Dim>::Constant(0.0);
     Vec<Dim> hi = Vec<Dim>::Constant(0.0);
@@ -33,7 +36,14 @@ class CellGrid {
     origin_ = lo;
     std::int64_t n_cells = 1;
     for (int d = 0; d < Dim; ++d) {
-      n_per_dim_[d] = static_cast<int>(std::floor((hi[d] - lo[d]) / cell_size)) + 1;
+      if (periodicity.periodic[d]) {
+        // Whole cells per period, at least 3 so that -1, 0, +1 never alias.
+        n_per_dim_[d] = std::max(3, static_cast<int>(std::floor(periodicity.length[d] / cell_size)));
+        cell_size_[d] = periodicity.length[d] / n_per_dim_[d];
+        origin_[d] = periodicity.lo[d];
+      } else {
+        n_per_dim_[d] = static_cast<int>(std::floor((hi[d] - lo[d]) / cell_size)) + 1;
+      }
       n_cells *= n_per_dim_[d];
     }
     cell_start_.assign(static_cast<std::size_t>(n_cells) + 1, 0);
@@ -57,10 +67,11 @@ class CellGrid {
   // Calls f(j) for every point j in the cells that overlap the box [x - radius, x + radius].
   template <class F>
   void visit_candidates(const Vec<Dim>& x, double radius, F&& f) const {
+    if (periodicity_.any()) return visit_periodic(x, radius, f);
     std::array<int, Dim> lo{}, hi{};
     for (int d = 0; d < Dim; ++d) {
-      lo[d] = clamp_coord(d, static_cast<std::int64_t>(std::floor((x[d] - radius - origin_[d]) / cell_size_)));
-      hi[d] = clamp_coord(d, static_cast<std::int64_t>(std::floor((x[d] + radius - origin_[d]) / cell_size_)));
+      lo[d] = clamp_coord(d, static_cast<std::int64_t>(std::floor((x[d] - radius - origin_[d]) / cell_size_[d])));
+      hi[d] = clamp_coord(d, static_cast<std::int64_t>(std::floor((x[d] + radius - origin_[d]) / cell_size_[d])));
     }
     if constexpr (Dim == 2) {
       for (int j = lo[1]; j <= hi[1]; ++j) {
@@ -81,6 +92,32 @@ class CellGrid {
   }
 
  private:
+  // Cell by cell, wrapping periodic coordinates; each cell is visited once even when the search
+  // box is wider than the period.
+  template <class F>
+  void visit_periodic(const Vec<Dim>& x, double radius, F& f) const {
+    std::array<std::vector<int>, Dim> coords;
+    for (int d = 0; d < Dim; ++d) {
+      auto lo = static_cast<std::int64_t>(std::floor((x[d] - radius - origin_[d]) / cell_size_[d]));
+      auto hi = static_cast<std::int64_t>(std::floor((x[d] + radius - origin_[d]) / cell_size_[d]));
+      if (periodicity_.periodic[d]) {
+        hi = std::min(hi, lo + n_per_dim_[d] - 1);
+        for (auto c = lo; c <= hi; ++c) coords[d].push_back(static_cast<int>(((c % n_per_dim_[d]) + n_per_dim_[d]) % n_per_dim_[d]));
+      } else {
+        for (auto c = clamp_coord(d, lo); c <= clamp_coord(d, hi); ++c) coords[d].push_back(c);
+      }
+    }
+    auto visit_cell = [&](const std::array<int, Dim>& c) {
+      const auto cell = linear_index(c);
+      for (auto k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) f(sorted_[k]);
+    };
+    if constexpr (Dim == 2) {
+      for (int j : coords[1]) for (int i : coords[0]) visit_cell({i, j});
+    } else {
+      for (int l : coords[2]) for (int j : coords[1]) for (int i : coords[0]) visit_cell({i, j, l});
+    }
+  }
+
   int clamp_coord(int d, std::int64_t c) const {
     return static_cast<int>(std::clamp<std::int64_t>(c, 0, n_per_dim_[d] - 1));
   }
@@ -88,7 +125,9 @@ class CellGrid {
   std::array<int, Dim> cell_coords(const Vec<Dim>& p) const {
     std::array<int, Dim> c{};
     for (int d = 0; d < Dim; ++d) {
-      c[d] = clamp_coord(d, static_cast<std::int64_t>(std::floor((p[d] - origin_[d]) / cell_size_)));
+      auto k = static_cast<std::int64_t>(std::floor((p[d] - origin_[d]) / cell_size_[d]));
+      if (periodicity_.periodic[d]) k = ((k % n_per_dim_[d]) + n_per_dim_[d]) % n_per_dim_[d];
+      c[d] = clamp_coord(d, k);
     }
     return c;
   }
@@ -99,7 +138,8 @@ class CellGrid {
     return index;
   }
 
-  double cell_size_;
+  Vec<Dim> cell_size_;
+  Periodicity<Dim> periodicity_;
   Vec<Dim> origin_;
   std::array<int, Dim> n_per_dim_{};
   std::vector<std::int64_t> cell_start_;

@@ -70,20 +70,23 @@ SegmentGamma segment_gamma_2d(const Vec2& r_a, const Vec2& v0, const Vec2& v1, d
 }
 
 double gamma_free_2d(const Vec2& r_a, const BoundaryMesh2D& mesh, std::span<const int> segments,
-                     double h) {
+                     double h, const Periodicity<2>& periodicity) {
   double gamma = 1.0;
   for (const int s : segments) {
-    gamma -= segment_gamma_2d(r_a, mesh.segment_start(s), mesh.segment_end(s), h).gamma_as;
+    gamma -= segment_gamma_2d(image_near_segment(r_a, mesh, s, periodicity), mesh.segment_start(s),
+                              mesh.segment_end(s), h).gamma_as;
   }
   return gamma;
 }
 
-double gamma_vertex_2d(int v, const BoundaryMesh2D& mesh, std::span<const int> segments, double h) {
+double gamma_vertex_2d(int v, const BoundaryMesh2D& mesh, std::span<const int> segments, double h,
+                       const Periodicity<2>& periodicity) {
   const auto [s_in, s_out] = mesh.vertex_segments[v];
   double gamma = mesh.vertex_angle[v] / (2.0 * kPi);
   for (const int s : segments) {
     if (s == s_in || s == s_out) continue;
-    gamma -= segment_gamma_2d(mesh.vertex[v], mesh.segment_start(s), mesh.segment_end(s), h).gamma_as;
+    gamma -= segment_gamma_2d(image_near_segment(mesh.vertex[v], mesh, s, periodicity),
+                              mesh.segment_start(s), mesh.segment_end(s), h).gamma_as;
   }
   return gamma;
 }

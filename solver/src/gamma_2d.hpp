@@ -23,11 +23,17 @@ struct SegmentGamma {
 // Contribution of the segment v0 -> v1 (fluid on its left) to gamma_a and to grad gamma_a.
 SegmentGamma segment_gamma_2d(const Vec2& r_a, const Vec2& v0, const Vec2& v1, double h);
 
+// The image of r_a nearest the start of segment s (r_a itself without periodicity).
+inline Vec2 image_near_segment(const Vec2& r_a, const BoundaryMesh2D& mesh, int s, const Periodicity<2>& periodicity) {
+  return mesh.segment_start(s) + periodicity.min_image(r_a - mesh.segment_start(s));
+}
+
 // gamma of a free particle at r_a, from the segments within its support.
 double gamma_free_2d(const Vec2& r_a, const BoundaryMesh2D& mesh, std::span<const int> segments,
-                     double h);
+                     double h, const Periodicity<2>& periodicity = {});
 
 // gamma of the vertex particle sitting on mesh vertex v.
-double gamma_vertex_2d(int v, const BoundaryMesh2D& mesh, std::span<const int> segments, double h);
+double gamma_vertex_2d(int v, const BoundaryMesh2D& mesh, std::span<const int> segments, double h,
+                       const Periodicity<2>& periodicity = {});
 
 }  // namespace sluice

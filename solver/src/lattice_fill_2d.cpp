@@ -15,22 +15,23 @@ namespace sluice {
 namespace {
 
 struct Crossing {
-  double x;
-  int direction;  // +1 where the boundary goes up, -1 where it goes down
+  double y;
+  int direction;  // +1 where the boundary runs towards -x, -1 where it runs towards +x
 };
 
-// Crossings of the horizontal line at height y with the mesh, sorted by x. Half-open in y so a
-// vertex on the line is counted once.
-std::vector<Crossing> row_crossings(const BoundaryMesh2D& mesh, double y) {
+// Crossings of the vertical line at abscissa x with the mesh, sorted by y; a counter-clockwise
+// loop runs towards -x above its interior. Half-open in x so a vertex on the line counts once.
+std::vector<Crossing> column_crossings(const BoundaryMesh2D& mesh, double x) {
   std::vector<Crossing> out;
   for (std::size_t s = 0; s < mesh.n_segments(); ++s) {
+    // Boundaries of a periodic domain lie within one period (checked by the scene reader).
     const Vec2 p = mesh.segment_start(s), q = mesh.segment_end(s);
-    const bool up = p.y() <= y && y < q.y();
-    const bool down = q.y() <= y && y < p.y();
-    if (!up && !down) continue;
-    out.push_back({p.x() + (y - p.y()) * (q.x() - p.x()) / (q.y() - p.y()), up ? 1 : -1});
+    const bool left = q.x() <= x && x < p.x();
+    const bool right = p.x() <= x && x < q.x();
+    if (!left && !right) continue;
+    out.push_back({p.y() + (x - p.x()) * (q.y() - p.y()) / (q.x() - p.x()), left ? 1 : -1});
   }
-  std::sort(out.begin(), out.end(), [](const Crossing& a, const Crossing& b) { return a.x < b.x; });
+  std::sort(out.begin(), out.end(), [](const Crossing& a, const Crossing& b) { return a.y < b.y; });
   return out;
 }
 
@@ -68,7 +69,8 @@ std::string nearest_boundary(const Vec2& p, const BoundaryMesh2D& mesh) {
 }  // namespace
 
 std::vector<Vec2> fill_fluid_2d(std::span<const FluidRegionSpec> regions, const BoundaryMesh2D& mesh,
-                                double dr, const LatticeOptions& options, std::string_view source) {
+                                double dr, const LatticeOptions& options, std::string_view source,
+                                const Periodicity<2>& periodicity) {
   const std::string file(source);
   if (regions.empty()) throw InputError(file + ": no fluid region given");
   if (!(options.perturbation >= 0.0 && options.perturbation <= kMaxLatticePerturbation)) {
@@ -87,59 +89,71 @@ std::vector<Vec2> fill_fluid_2d(std::span<const FluidRegionSpec> regions, const 
       hi = hi.cwiseMax(p);
     }
   }
-  const Vec2 origin = options.origin.value_or(lo);
+  Vec2 origin = options.origin.value_or(lo);
+  if (periodicity.periodic[0]) {
+    const double n = periodicity.length.x() / dr;
+    if (std::abs(n - std::round(n)) > 1e-6) {
+      throw InputError(file + ": the periodic length " + format_number(periodicity.length.x()) +
+                       " is not a whole number of dr = " + format_number(dr));
+    }
+    // One period of lattice columns, none on the far end (it is the near end's image).
+    origin.x() = periodicity.lo.x() + (options.origin ? std::fmod(options.origin->x() - periodicity.lo.x(), dr) : 0.0);
+    lo.x() = periodicity.lo.x();
+    hi.x() = periodicity.lo.x() + periodicity.length.x() - 0.5 * dr;
+  }
   const double tol = 1e-9 * dr;
   const auto seg_start = mesh.segment_starts();
   const auto seg_end = mesh.segment_ends();
   std::vector<Vec2> seg_mid(mesh.n_segments());
   double max_half = 0.0;
   for (std::size_t s = 0; s < mesh.n_segments(); ++s) {
-    seg_mid[s] = mesh.segment_midpoint(s);
+    seg_mid[s] = periodicity.wrap(mesh.segment_midpoint(s));
     max_half = std::max(max_half, 0.5 * mesh.segment_length[s]);
   }
-  const CellGrid<2> segment_grid(seg_mid, dr);
+  const CellGrid<2> segment_grid(seg_mid, dr, periodicity);
   const double min_wall_distance = 0.5 * dr * (1.0 - 1e-9);
   auto wall_distance_ok = [&](const Vec2& p) {
     bool ok = true;
     segment_grid.visit_candidates(p, min_wall_distance + max_half, [&](int s) {
-      if (distance_to_segment(p, seg_start[s], seg_end[s]) < min_wall_distance) ok = false;
+      const Vec2 image = seg_start[s] + periodicity.min_image(p - seg_start[s]);
+      if (distance_to_segment(image, seg_start[s], seg_end[s]) < min_wall_distance) ok = false;
     });
     return ok;
   };
+  auto in_some_region = [&](Vec2 p) {
+    return std::any_of(regions.begin(), regions.end(), [&](const auto& r) { return in_polygon(p, r.polygon, tol); });
+  };
 
   std::vector<Vec2> points;
-  const long j_lo = static_cast<long>(std::ceil((lo.y() - origin.y()) / dr - 1e-9));
-  const long j_hi = static_cast<long>(std::floor((hi.y() - origin.y()) / dr + 1e-9));
   const long i_lo = static_cast<long>(std::ceil((lo.x() - origin.x()) / dr - 1e-9));
   const long i_hi = static_cast<long>(std::floor((hi.x() - origin.x()) / dr + 1e-9));
-  for (long j = j_lo; j <= j_hi; ++j) {
-    const double y = origin.y() + static_cast<double>(j) * dr;
-    const auto crossings = row_crossings(mesh, y);
-    int winding_right = 0;  // winding number = sum of directions of crossings right of the point
-    for (const auto& c : crossings) winding_right += c.direction;
+  const long j_lo = static_cast<long>(std::ceil((lo.y() - origin.y()) / dr - 1e-9));
+  const long j_hi = static_cast<long>(std::floor((hi.y() - origin.y()) / dr + 1e-9));
+  for (long i = i_lo; i <= i_hi; ++i) {
+    const double x = origin.x() + static_cast<double>(i) * dr;
+    const auto crossings = column_crossings(mesh, x);
+    int winding_above = 0;  // winding number = sum of directions of the crossings above the point
+    for (const auto& c : crossings) winding_above += c.direction;
     std::size_t next = 0;
-    for (long i = i_lo; i <= i_hi; ++i) {
-      const Vec2 p(origin.x() + static_cast<double>(i) * dr, y);
-      while (next < crossings.size() && crossings[next].x <= p.x()) {
-        winding_right -= crossings[next++].direction;
+    for (long j = j_lo; j <= j_hi; ++j) {
+      const Vec2 p(x, origin.y() + static_cast<double>(j) * dr);
+      while (next < crossings.size() && crossings[next].y <= p.y()) {
+        winding_above -= crossings[next++].direction;
       }
-      const bool in_region = std::any_of(regions.begin(), regions.end(), [&](const auto& r) {
-        return in_polygon(p, r.polygon, tol);
-      });
-      if (!in_region || !wall_distance_ok(p)) continue;
-      if (winding_right < 0) {
+      if (!in_some_region(p) || !wall_distance_ok(p)) continue;
+      if (winding_above < 0) {
         throw InputError(file + ": fluid point " + format_point<2>(p) +
                          " lies on the outer side of the boundary loop through '" +
                          nearest_boundary(p, mesh) +
                          "': that loop is oriented clockwise around the fluid, so its normals "
                          "point out of the fluid (list its points counter-clockwise)");
       }
-      if (winding_right > 1) {
+      if (winding_above > 1) {
         throw InputError(file + ": fluid point " + format_point<2>(p) +
                          " is enclosed by two boundary loops with the same orientation (near '" +
                          nearest_boundary(p, mesh) + "'): an obstacle must be listed clockwise");
       }
-      if (winding_right == 1) points.push_back(p);
+      if (winding_above == 1) points.push_back(p);
     }
   }
   if (points.empty()) {
@@ -151,7 +165,7 @@ std::vector<Vec2> fill_fluid_2d(std::span<const FluidRegionSpec> regions, const 
     std::uniform_real_distribution<double> unit(-1.0, 1.0);
     for (auto& p : points) {
       const Vec2 shift(unit(rng), unit(rng));
-      p += options.perturbation * dr * shift;
+      p = periodicity.wrap(p + options.perturbation * dr * shift);
     }
   }
   return points;

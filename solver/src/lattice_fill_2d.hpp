@@ -2,7 +2,8 @@
 // perturbed), clipped to the domain enclosed by the boundary mesh.
 //
 // A lattice point is kept when it lies in a fluid region, inside the boundaries (winding number 1
-// about the oriented loops) and at least dr/2 from every segment: the vertex particles own the
+// about the oriented loops, counted along vertical rays so that walls running along a channel
+// periodic in x enclose it too) and at least dr/2 from every segment: the vertex particles own the
 // half cell next to the wall, so dr/2 keeps the fluid volume right on average for walls that do
 // not follow the lattice, and exactly for walls that do.
 #pragma once
@@ -32,7 +33,9 @@ struct LatticeOptions {
 
 inline constexpr double kMaxLatticePerturbation = 0.25;
 
+// In a periodic direction the lattice covers exactly one period, which must hold a whole number of dr.
 std::vector<Vec2> fill_fluid_2d(std::span<const FluidRegionSpec> regions, const BoundaryMesh2D& mesh,
-                                double dr, const LatticeOptions& options, std::string_view source);
+                                double dr, const LatticeOptions& options, std::string_view source,
+                                const Periodicity<2>& periodicity = {});
 
 }  // namespace sluice

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cell_grid.hpp"
+#include "periodicity.hpp"
 #include "vec.hpp"
 
 namespace sluice {
@@ -45,14 +46,15 @@ NeighbourList build_neighbour_list(std::size_t n_rows, Enumerate&& enumerate) {
   return list;
 }
 
-// All b != a with |r_a - r_b| < radius.
+// All b != a with |r_a - r_b| < radius (minimum image in periodic directions).
 template <int Dim>
-NeighbourList find_particle_neighbours(std::span<const Vec<Dim>> x, double radius) {
-  const CellGrid<Dim> grid(x, radius);
+NeighbourList find_particle_neighbours(std::span<const Vec<Dim>> x, double radius,
+                                       const Periodicity<Dim>& periodicity = {}) {
+  const CellGrid<Dim> grid(x, radius, periodicity);
   const double r2 = radius * radius;
   return build_neighbour_list(x.size(), [&](std::size_t a, auto&& emit) {
     grid.visit_candidates(x[a], radius, [&](int b) {
-      if (static_cast<std::size_t>(b) != a && (x[a] - x[b]).squaredNorm() < r2) emit(b);
+      if (static_cast<std::size_t>(b) != a && periodicity.min_image(x[a] - x[b]).squaredNorm() < r2) emit(b);
     });
   });
 }
@@ -65,19 +67,24 @@ inline double distance_to_segment(const Vec2& p, const Vec2& p0, const Vec2& p1)
   return (p - (p0 + t * e)).norm();
 }
 
-// All segments s = [p0[s], p1[s]] whose distance to x[a] is below radius.
+// All segments s = [p0[s], p1[s]] whose distance to x[a] is below radius; in a periodic domain
+// the particle is taken at its image nearest the segment's start.
 inline NeighbourList find_segment_neighbours(std::span<const Vec2> x, std::span<const Vec2> p0,
-                                             std::span<const Vec2> p1, double radius) {
+                                             std::span<const Vec2> p1, double radius,
+                                             const Periodicity<2>& periodicity = {}) {
   std::vector<Vec2> mid(p0.size());
   double max_half_length = 0.0;
   for (std::size_t s = 0; s < p0.size(); ++s) {
     mid[s] = 0.5 * (p0[s] + p1[s]);
     max_half_length = std::max(max_half_length, 0.5 * (p1[s] - p0[s]).norm());
   }
-  const CellGrid<2> grid(mid, radius);
+  std::vector<Vec2> mid_wrapped(mid.size());
+  for (std::size_t s = 0; s < mid.size(); ++s) mid_wrapped[s] = periodicity.wrap(mid[s]);
+  const CellGrid<2> grid(mid_wrapped, radius, periodicity);
   return build_neighbour_list(x.size(), [&](std::size_t a, auto&& emit) {
     grid.visit_candidates(x[a], radius + max_half_length, [&](int s) {
-      if (distance_to_segment(x[a], p0[s], p1[s]) < radius) emit(s);
+      const Vec2 image = p0[s] + periodicity.min_image(x[a] - p0[s]);
+      if (distance_to_segment(image, p0[s], p1[s]) < radius) emit(s);
     });
   });
 }

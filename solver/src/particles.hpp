@@ -19,6 +19,9 @@ struct Particles {
   std::vector<double> gamma;   // eq. (6)
   std::vector<ParticleKind> kind;
   std::vector<int> vertex_id;  // boundary vertex of a vertex particle, -1 for a free particle
+  std::vector<Vec<Dim>> velocity;
+  std::vector<double> pressure;
+  std::vector<std::uint8_t> free_surface;  // 1 where the position divergence marks the surface
 
   std::size_t size() const { return position.size(); }
 
@@ -28,6 +31,9 @@ struct Particles {
     gamma.push_back(1.0);
     kind.push_back(k);
     vertex_id.push_back(vertex);
+    velocity.push_back(Vec<Dim>::Zero());
+    pressure.push_back(0.0);
+    free_surface.push_back(0);
   }
 
   // new[i] = old[order[i]]
@@ -41,6 +47,9 @@ struct Particles {
     permute(gamma);
     permute(kind);
     permute(vertex_id);
+    permute(velocity);
+    permute(pressure);
+    permute(free_surface);
   }
 };
 

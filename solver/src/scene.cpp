@@ -106,6 +106,39 @@ class TableReader {
     return out;
   }
 
+  double non_negative(const std::string& key, double fallback) {
+    const double x = number(key, fallback);
+    if (!(x >= 0.0) || !std::isfinite(x)) fail(key, "= " + format_number(x) + " must be a number >= 0");
+    return x;
+  }
+
+  std::vector<std::string> strings(const std::string& key, const std::vector<std::string>& fallback) {
+    used_.insert(key);
+    const toml::node* node = table_.get(key);
+    if (!node) {
+      toml::array a;
+      for (const auto& f : fallback) a.push_back(f);
+      table_.insert_or_assign(key, a);
+      return fallback;
+    }
+    const toml::array* a = node->as_array();
+    if (!a) fail(key, "must be an array of strings, got " + describe(*node));
+    std::vector<std::string> out;
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      auto v = a->get(i)->value_exact<std::string>();
+      if (!v) fail(key, "must be an array of strings, got " + describe(*node));
+      out.push_back(*v);
+    }
+    return out;
+  }
+
+  // The subtable, created empty when absent so its defaults are recorded in the resolved scene.
+  toml::table& subtable_or_empty(const std::string& key) {
+    if (!table_.contains(key)) table_.insert_or_assign(key, toml::table{});
+    toml::table* t = subtable(key);
+    return *t;
+  }
+
   toml::table* subtable(const std::string& key) {
     used_.insert(key);
     toml::node* node = table_.get(key);
@@ -249,6 +282,109 @@ OperatorCheckSpec read_operator_check(toml::table& t, const std::string& file) {
   return spec;
 }
 
+template <class Enum, class Parse>
+Enum parse_enum(TableReader& r, const std::string& key, const std::string& fallback, Parse&& parse) {
+  const std::string name = r.string(key, fallback);
+  try {
+    return parse(name);
+  } catch (const std::invalid_argument& e) {
+    r.fail(key, "= \"" + name + "\": " + e.what());
+  }
+}
+
+FlowSpec read_flow(toml::table& root, TableReader& top, const std::string& file) {
+  FlowSpec flow;
+  {
+    toml::table* t = top.subtable("fluid_properties");
+    if (!t) top.fail("fluid_properties", "is missing (rho, nu, gravity)");
+    TableReader r(*t, "fluid_properties", file);
+    flow.fluid.rho = r.positive("rho", 1000.0);
+    flow.fluid.nu = r.positive("nu");
+    flow.fluid.gravity = r.point("gravity", Vec2(0.0, -9.81));
+    r.finish();
+  }
+  {
+    TableReader r(*top.subtable("time"), "time", file);
+    flow.time.end_time = r.positive("end");
+    flow.time.cfl = r.positive("cfl", 0.2);
+    flow.time.viscous = r.positive("viscous", 0.125);
+    flow.time.force = r.positive("force", 0.25);
+    if (r.has("dt_max")) flow.time.dt_max = r.positive("dt_max");
+    if (flow.time.cfl > 1.0) r.fail("cfl", "= " + format_number(flow.time.cfl) + " must be <= 1");
+    r.finish();
+  }
+  {
+    TableReader r(top.subtable_or_empty("pressure"), "pressure", file);
+    auto& s = flow.pressure.solver;
+    s.kind = parse_enum<LinearSolverKind>(r, "solver", "bicgstab", linear_solver_kind);
+    s.preconditioner = parse_enum<PreconditionerKind>(r, "preconditioner", "jacobi", preconditioner_kind);
+    s.tolerance = r.positive("tolerance", 1e-8);
+    if (s.tolerance >= 1.0) r.fail("tolerance", "= " + format_number(s.tolerance) + " must be < 1");
+    s.max_iterations = static_cast<int>(r.integer("max_iterations", 5000));
+    if (s.max_iterations < 1) r.fail("max_iterations", "must be >= 1");
+    const std::string gradient = r.string("gradient", "G-");
+    if (gradient != "G+" && gradient != "G-") r.fail("gradient", "= \"" + gradient + "\" (known: G+, G-)");
+    flow.pressure.gradient = gradient == "G+" ? PressureGradient::plus : PressureGradient::minus;
+    flow.pressure.free_surface_threshold = r.positive("free_surface_threshold", 1.5);
+    flow.pressure.warm_start = r.boolean("warm_start", true);
+    r.finish();
+  }
+  {
+    TableReader r(top.subtable_or_empty("shifting"), "shifting", file);
+    flow.shifting.coefficient = r.non_negative("coefficient", 2.0);
+    r.finish();
+  }
+  {
+    TableReader r(top.subtable_or_empty("output"), "output", file);
+    flow.output.interval = r.positive("interval", flow.time.end_time / 10.0);
+    flow.output.checkpoint_interval = r.non_negative("checkpoint_interval", 0.0);
+    flow.output.fields = r.strings("fields", flow.output.fields);
+    for (const auto& f : flow.output.fields) {
+      if (f != "velocity" && f != "pressure" && f != "gamma" && f != "kind" && f != "free_surface" && f != "volume") {
+        r.fail("fields", "contains \"" + f + "\" (known: velocity, pressure, gamma, kind, free_surface, volume)");
+      }
+    }
+    flow.output.sort_interval = static_cast<int>(r.integer("sort_interval", 20));
+    if (flow.output.sort_interval < 1) r.fail("sort_interval", "must be >= 1");
+    r.finish();
+  }
+  {
+    TableReader r(top.subtable_or_empty("initial"), "initial", file);
+    flow.initial.velocity = r.point("velocity", Vec2::Zero());
+    if (r.has("hydrostatic_level")) flow.initial.hydrostatic_level = r.number("hydrostatic_level");
+    r.finish();
+  }
+  if (toml::array* probes = top.table_array("probe")) {
+    for (std::size_t i = 0; i < probes->size(); ++i) {
+      TableReader r(*probes->get(i)->as_table(), "probe." + std::to_string(i), file);
+      ProbeSpec probe;
+      probe.name = r.string("name");
+      const std::string kind = r.string("kind", "point");
+      probe.field = r.string("field", "pressure");
+      if (probe.field != "pressure" && probe.field != "velocity") {
+        r.fail("field", "= \"" + probe.field + "\" (known: pressure, velocity)");
+      }
+      if (kind == "point") {
+        probe.kind = ProbeSpec::Kind::point;
+        probe.from = r.point("at");
+      } else if (kind == "line" || kind == "section") {
+        probe.kind = kind == "line" ? ProbeSpec::Kind::line : ProbeSpec::Kind::section;
+        probe.from = r.point("from");
+        probe.to = r.point("to");
+        if ((probe.to - probe.from).norm() <= 0.0) r.fail("to", "must differ from 'from'");
+        probe.n_points = static_cast<int>(r.integer("n_points", 21));
+        if (probe.n_points < 2) r.fail("n_points", "must be >= 2");
+      } else {
+        r.fail("kind", "= \"" + kind + "\" (known: point, line, section)");
+      }
+      r.finish();
+      flow.probes.push_back(probe);
+    }
+  }
+  (void)root;
+  return flow;
+}
+
 // Walks "a.b.2.c" through tables and arrays and sets the last key to the parsed value.
 void apply_override(toml::table& root, const std::string& assignment, const std::string& file) {
   const auto eq = assignment.find('=');
@@ -329,7 +465,27 @@ Scene scene_from_table(toml::table& root, const std::string& file) {
   for (std::size_t i = 0; i < fluids->size(); ++i) {
     scene.fluids.push_back(read_fluid(*fluids->get(i)->as_table(), "fluid." + std::to_string(i), file));
   }
+  if (toml::table* periodic = r.subtable("periodic")) {
+    TableReader p(*periodic, "periodic", file);
+    if (p.has("x")) {
+      const Vec2 range = p.point("x");
+      if (!(range.y() > range.x())) p.fail("x", "must be [x_min, x_max] with x_max > x_min");
+      scene.periodicity.periodic[0] = true;
+      scene.periodicity.lo.x() = range.x();
+      scene.periodicity.length.x() = range.y() - range.x();
+      for (const auto& line : scene.boundaries) {
+        for (const auto& q : line.points) {
+          if (q.x() < range.x() - 1e-12 || q.x() > range.y() + 1e-12) {
+            p.fail("x", "= [" + format_number(range.x()) + ", " + format_number(range.y()) + "]: boundary '" +
+                            line.name + "' has the point " + format_point<2>(q) + " outside the period");
+          }
+        }
+      }
+    }
+    p.finish();
+  }
   if (toml::table* check = r.subtable("operator_check")) scene.operator_check = read_operator_check(*check, file);
+  if (r.has("time")) scene.flow = read_flow(root, r, file);
   r.finish();
   std::ostringstream out;
   out << root << "\n";

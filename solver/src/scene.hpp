@@ -7,9 +7,13 @@
 #include <string>
 #include <vector>
 
+#include <limits>
+
 #include "boundary_mesh_2d.hpp"
 #include "lattice_fill_2d.hpp"
+#include "linear_solver.hpp"
 #include "manufactured_field.hpp"
+#include "periodicity.hpp"
 
 namespace sluice {
 
@@ -23,6 +27,73 @@ struct OperatorCheckSpec {
   ManufacturedField2D field;
 };
 
+struct FluidProperties {
+  double rho = 1000.0;  // kg/m^3
+  double nu = 1e-6;     // m^2/s
+  Vec2 gravity = Vec2(0.0, -9.81);
+};
+
+// Time-step rule (Violeau & Leroy 2015): dt = min(cfl h / |u|max, viscous h^2 / nu,
+// force sqrt(h / |g|), dt_max).
+struct TimeStepping {
+  double end_time = 0.0;
+  double cfl = 0.2;
+  double viscous = 0.125;
+  double force = 0.25;
+  double dt_max = std::numeric_limits<double>::infinity();
+};
+
+// The pressure gradient of the correction step. The seed paper uses G+ (eq. 5, antisymmetric:
+// momentum-conserving and skew-adjoint to D). G+ carries 2 p_a (sum_b V_b grad w_ab - grad gamma_a)
+// / gamma_a, the mismatch of the particle sum with the exact wall integral; at h/dr = 2 it reaches
+// 30 % of grad gamma next to a wall the lattice does not follow, and a tank of still water then
+// accelerates at about 2 g there (verification/hydrostatic_tank). G- (eq. 9) has no zero-order term
+// and keeps the water still, so it is the default until that mismatch is removed.
+enum class PressureGradient { plus, minus };
+
+struct PressureOptions {
+  LinearSolverOptions solver;
+  PressureGradient gradient = PressureGradient::minus;
+  double free_surface_threshold = 1.5;  // position divergence below which p = 0 (2-D: 2 in the bulk)
+  bool warm_start = true;
+};
+
+// Fickian particle shifting (Lind et al. 2012): dr = -A h |v| dt grad C.
+struct ShiftingOptions {
+  double coefficient = 2.0;  // A; 0 switches shifting off
+};
+
+struct OutputOptions {
+  double interval = 0.1;              // snapshots, probes
+  double checkpoint_interval = 0.0;   // 0: only at the end
+  std::vector<std::string> fields = {"velocity", "pressure", "gamma", "kind", "free_surface"};
+  int sort_interval = 20;             // steps between re-sorting particles by cell
+};
+
+struct ProbeSpec {
+  enum class Kind { point, line, section };
+  std::string name;
+  Kind kind = Kind::point;
+  Vec2 from = Vec2::Zero(), to = Vec2::Zero();  // point: from only
+  int n_points = 21;                            // line
+  std::string field = "pressure";               // point/line: pressure or velocity
+};
+
+struct InitialState {
+  Vec2 velocity = Vec2::Zero();
+  std::optional<double> hydrostatic_level;  // p = rho |g| (level - y) when given
+};
+
+struct FlowSpec {
+  FluidProperties fluid;
+  TimeStepping time;
+  PressureOptions pressure;
+  ShiftingOptions shifting;
+  OutputOptions output;
+  InitialState initial;
+  std::vector<ProbeSpec> probes;
+};
+
 struct Scene {
   std::string source;  // the file it was read from
   std::string title;
@@ -31,7 +102,9 @@ struct Scene {
   LatticeOptions lattice;
   std::vector<PolylineSpec> boundaries;
   std::vector<FluidRegionSpec> fluids;
+  Periodicity<2> periodicity;
   std::optional<OperatorCheckSpec> operator_check;
+  std::optional<FlowSpec> flow;  // present when the scene has a [time] table
   std::string resolved_toml;  // the scene with every default filled in
 };
 

@@ -45,7 +45,7 @@ template <int Dim, class T>
 GradientOf<T, Dim> gradient_plus_pairs(const UsawView<Dim>& u, std::span<const T> A, std::size_t a) {
   GradientOf<T, Dim> sum = zero<GradientOf<T, Dim>>();
   for (const int b : u.particle_pairs.of(a)) {
-    const Vec<Dim> grad_w = u.kernel.grad_w(u.position[a] - u.position[b]);
+    const Vec<Dim> grad_w = u.kernel.grad_w(u.r_ab(a, b));
     sum += u.volume[b] * outer<Dim>(T(A[a] + A[b]), grad_w);
   }
   return sum;
@@ -76,7 +76,7 @@ GradientOf<T, Dim> gradient_minus(const UsawView<Dim>& u, std::span<const T> A,
                                   std::span<const T> A_s, std::size_t a) {
   GradientOf<T, Dim> sum = zero<GradientOf<T, Dim>>();
   for (const int b : u.particle_pairs.of(a)) {
-    const Vec<Dim> grad_w = u.kernel.grad_w(u.position[a] - u.position[b]);
+    const Vec<Dim> grad_w = u.kernel.grad_w(u.r_ab(a, b));
     sum -= u.volume[b] * outer<Dim>(T(A[a] - A[b]), grad_w);
   }
   const auto segments = u.segment_pairs.of(a);
@@ -93,7 +93,7 @@ double divergence(const UsawView<Dim>& u, std::span<const Vec<Dim>> A,
                   std::span<const Vec<Dim>> A_s, std::size_t a) {
   double sum = 0.0;
   for (const int b : u.particle_pairs.of(a)) {
-    sum -= u.volume[b] * (A[a] - A[b]).dot(u.kernel.grad_w(u.position[a] - u.position[b]));
+    sum -= u.volume[b] * (A[a] - A[b]).dot(u.kernel.grad_w(u.r_ab(a, b)));
   }
   const auto segments = u.segment_pairs.of(a);
   const auto* grad_gamma = u.grad_gamma.data() + u.segment_pairs.offset[a];
@@ -109,7 +109,7 @@ T laplacian_pairs(const UsawView<Dim>& u, std::span<const double> B, std::span<c
                   std::size_t a) {
   T sum = zero<T>();
   for (const int b : u.particle_pairs.of(a)) {
-    const double r = (u.position[a] - u.position[b]).norm();
+    const double r = u.r_ab(a, b).norm();
     const double B_ab = B.empty() ? 2.0 : B[a] + B[b];
     // r_ab . grad w_ab / r_ab^2 = w'(r) / r
     sum += (u.volume[b] * B_ab * u.kernel.dw_over_r(r)) * T(A[a] - A[b]);
@@ -117,19 +117,25 @@ T laplacian_pairs(const UsawView<Dim>& u, std::span<const double> B, std::span<c
   return sum;
 }
 
-// Boundary part of eq. (12); B_s empty means B_s = 1.
+// Boundary part of eq. (12) with Neumann data given per particle-segment pair:
+// flux(k, s) returns B_s (dA/dn)_s for the k-th segment s of a (e.g. the wall shear of eq. 20).
+template <int Dim, class T, class Flux>
+T laplacian_boundary_with(const UsawView<Dim>& u, Flux&& flux, std::size_t a) {
+  T sum = zero<T>();
+  const auto segments = u.segment_pairs.of(a);
+  const std::size_t first = u.segment_pairs.offset[a];
+  for (std::size_t k = 0; k < segments.size(); ++k) {
+    sum -= (2.0 * u.grad_gamma[first + k].norm()) * T(flux(first + k, segments[k]));
+  }
+  return sum;
+}
+
+// Boundary part of eq. (12) with Neumann data per segment; B_s empty means B_s = 1.
 template <int Dim, class T>
 T laplacian_boundary(const UsawView<Dim>& u, std::span<const double> B_s,
                      std::span<const T> dAdn_s, std::size_t a) {
-  T sum = zero<T>();
-  const auto segments = u.segment_pairs.of(a);
-  const auto* grad_gamma = u.grad_gamma.data() + u.segment_pairs.offset[a];
-  for (std::size_t k = 0; k < segments.size(); ++k) {
-    const int s = segments[k];
-    const double weight = 2.0 * (B_s.empty() ? 1.0 : B_s[s]) * grad_gamma[k].norm();
-    sum -= weight * T(dAdn_s[s]);
-  }
-  return sum;
+  return laplacian_boundary_with<Dim, T>(
+      u, [&](std::size_t, int s) { return T((B_s.empty() ? 1.0 : B_s[s]) * dAdn_s[s]); }, a);
 }
 
 // eq. (12): div(B grad A) at a, with the Neumann data (dA/dn)_s on every segment.

@@ -5,6 +5,7 @@
 #include <span>
 
 #include "neighbour_list.hpp"
+#include "periodicity.hpp"
 #include "vec.hpp"
 #include "wendland_kernel.hpp"
 
@@ -19,6 +20,10 @@ struct UsawView {
   const NeighbourList& segment_pairs;
   std::span<const Vec<Dim>> grad_gamma;  // aligned with segment_pairs.index
   const WendlandC2<Dim>& kernel;
+  const Periodicity<Dim>& periodicity;
+
+  // r_ab = r_a - r_b, the minimum image in periodic directions.
+  Vec<Dim> r_ab(std::size_t a, std::size_t b) const { return periodicity.min_image(position[a] - position[b]); }
 };
 
 }  // namespace sluice

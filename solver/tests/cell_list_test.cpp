@@ -7,6 +7,7 @@
 
 #include "cell_grid.hpp"
 #include "neighbour_list.hpp"
+#include "periodicity.hpp"
 
 namespace sluice {
 namespace {
@@ -71,6 +72,35 @@ TEST(NeighbourSearch, SegmentsNearAWall) {
     }
     ASSERT_EQ(found, expected) << "particle " << a;
   }
+}
+
+}  // namespace
+}  // namespace sluice
+
+namespace sluice {
+namespace {
+
+TEST(NeighbourSearch, PeriodicInX) {
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Vec2> x(600);
+  for (auto& p : x) p = Vec2(0.5 * u(rng), u(rng));
+  Periodicity<2> periodic;
+  periodic.periodic[0] = true;
+  periodic.lo = Vec2(0.0, 0.0);
+  periodic.length = Vec2(0.5, 0.0);
+  const double radius = 0.09;
+  const auto list = find_particle_neighbours<2>(x, radius, periodic);
+  std::size_t n_across = 0;
+  for (std::size_t a = 0; a < x.size(); ++a) {
+    std::set<int> expected, found(list.of(a).begin(), list.of(a).end());
+    for (std::size_t b = 0; b < x.size(); ++b) {
+      if (b != a && periodic.min_image(x[a] - x[b]).norm() < radius) expected.insert(static_cast<int>(b));
+      if (b != a && periodic.min_image(x[a] - x[b]).norm() < radius && (x[a] - x[b]).norm() >= radius) ++n_across;
+    }
+    ASSERT_EQ(found, expected) << "particle " << a;
+  }
+  EXPECT_GT(n_across, 0u);  // pairs across the periodic boundary were found
 }
 
 }  // namespace

@@ -1,0 +1,31 @@
+// Restart checkpoints: the whole solver state, as a FieldSet, in one HDF5 file. Every value is
+// stored in its own binary format (IEEE binary64, int32, int64), never converted or printed, so a
+// run resumed from a checkpoint repeats the uninterrupted run bit for bit.
+//
+// File layout (format_version 1):
+//   /               attributes format = "sluice checkpoint", format_version (i32),
+//                   n_points (u64), dimension (i32)
+//   /real/NAME      f64 [n_points, components]; the second extent is the component count
+//   /integer/NAME   i32 [n_points]
+//   /scalars/NAME   f64, 0-D dataset
+//   /counters/NAME  i64, 0-D dataset
+#pragma once
+
+#include <filesystem>
+
+#include "field_set.hpp"
+
+namespace sluice {
+
+// Writes FILE.tmp beside file and renames it over file once it is complete and synced, so a
+// write that is interrupted leaves the previous checkpoint intact. Throws std::invalid_argument
+// for an inconsistent state (see check_field_set) before touching any file, and
+// std::runtime_error naming the file when it cannot be written.
+void write_checkpoint(const std::filesystem::path& file, const FieldSet& state);
+
+// Throws std::runtime_error naming the file and the missing or ill-formed item: no such file,
+// not an HDF5 file, a truncated or corrupt file, a missing attribute or group, a dataset of the
+// wrong type, rank or size.
+FieldSet read_checkpoint(const std::filesystem::path& file);
+
+}  // namespace sluice

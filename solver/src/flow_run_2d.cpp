@@ -1,0 +1,247 @@
+// The 2-D flow run; see flow_run_2d.hpp.
+#include "flow_run_2d.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "checkpoint.hpp"
+#include "field_set.hpp"
+#include "format.hpp"
+#include "input_error.hpp"
+#include "probes_2d.hpp"
+#include "projection_step_2d.hpp"
+#include "run_summary.hpp"
+#include "snapshot_writer.hpp"
+#include "usaw_discretisation_2d.hpp"
+
+namespace sluice {
+namespace {
+
+FieldSet snapshot_fields(const Particles<2>& p, const std::vector<std::string>& names) {
+  FieldSet f;
+  f.n_points = p.size();
+  f.dimension = 2;
+  auto pack = [&](const std::vector<Vec2>& v) {
+    std::vector<double> out(2 * v.size());
+    for (std::size_t a = 0; a < v.size(); ++a) out[2 * a] = v[a].x(), out[2 * a + 1] = v[a].y();
+    return out;
+  };
+  auto ints = [&](auto const& v) { return std::vector<std::int32_t>(v.begin(), v.end()); };
+  f.add_vector_field("position", pack(p.position));
+  for (const auto& name : names) {
+    if (name == "velocity") f.add_vector_field(name, pack(p.velocity));
+    if (name == "pressure") f.add_scalar_field(name, p.pressure);
+    if (name == "gamma") f.add_scalar_field(name, p.gamma);
+    if (name == "volume") f.add_scalar_field(name, p.volume);
+    if (name == "free_surface") f.add_integer_field(name, ints(p.free_surface));
+    if (name == "kind") {
+      std::vector<std::int32_t> kind(p.size());
+      for (std::size_t a = 0; a < p.size(); ++a) kind[a] = static_cast<std::int32_t>(p.kind[a]);
+      f.add_integer_field(name, kind);
+    }
+  }
+  return f;
+}
+
+struct Clock {
+  double time = 0.0;
+  std::int64_t step = 0;
+  double next_output = 0.0;
+  double next_checkpoint = 0.0;
+};
+
+FieldSet checkpoint_state(const Particles<2>& p, const Clock& clock) {
+  FieldSet f = snapshot_fields(p, {"velocity", "pressure", "volume", "free_surface", "kind"});
+  std::vector<std::int32_t> vertex(p.vertex_id.begin(), p.vertex_id.end());
+  f.add_integer_field("vertex_id", vertex);
+  f.scalars["time"] = clock.time;
+  f.scalars["next_output"] = clock.next_output;
+  f.scalars["next_checkpoint"] = clock.next_checkpoint;
+  f.counters["step"] = clock.step;
+  return f;
+}
+
+void restore_state(Particles<2>& p, Clock& clock, const FieldSet& f, const std::string& file) {
+  const std::size_t n = f.n_points;
+  auto need = [&](const std::string& name, bool integer) {
+    if (integer ? !f.integer.count(name) : !f.real.count(name)) {
+      throw InputError(file + ": checkpoint has no field '" + name + "'");
+    }
+  };
+  for (const char* name : {"position", "velocity", "pressure", "volume"}) need(name, false);
+  for (const char* name : {"kind", "vertex_id", "free_surface"}) need(name, true);
+  p = Particles<2>{};
+  for (std::size_t a = 0; a < n; ++a) {
+    const auto kind = static_cast<ParticleKind>(f.integer.at("kind")[a]);
+    p.push_back(Vec2(f.real.at("position")[2 * a], f.real.at("position")[2 * a + 1]), f.real.at("volume")[a],
+                kind, f.integer.at("vertex_id")[a]);
+    p.velocity[a] = Vec2(f.real.at("velocity")[2 * a], f.real.at("velocity")[2 * a + 1]);
+    p.pressure[a] = f.real.at("pressure")[a];
+    p.free_surface[a] = static_cast<std::uint8_t>(f.integer.at("free_surface")[a]);
+  }
+  clock.time = f.scalars.at("time");
+  clock.next_output = f.scalars.at("next_output");
+  clock.next_checkpoint = f.scalars.at("next_checkpoint");
+  clock.step = f.counters.at("step");
+}
+
+// On restart the time series keeps its rows up to the checkpoint's step.
+void truncate_diagnostics(const std::filesystem::path& path, std::int64_t last_step) {
+  std::ifstream in(path);
+  std::ostringstream kept;
+  std::string line;
+  bool header = true;
+  while (std::getline(in, line)) {
+    if (header || std::stoll(line.substr(0, line.find(','))) <= last_step) kept << line << "\n";
+    header = false;
+  }
+  in.close();
+  std::ofstream(path) << kept.str();
+}
+
+}  // namespace
+
+int run_flow_2d(const Scene& scene, const FlowRunOptions& options) {
+  RunCost cost;
+  const auto& flow = *scene.flow;
+  const auto& out = options.out_dir;
+  std::filesystem::create_directories(out);
+  std::ofstream(out / "resolved_scene.toml") << scene.resolved_toml;
+
+  const double dr = scene.numerics.dr, h = scene.numerics.h();
+  auto mesh = build_boundary_mesh_2d(scene.boundaries, dr, scene.source, scene.periodicity);
+  const auto fluid = fill_fluid_2d(scene.fluids, mesh, dr, scene.lattice, scene.source, scene.periodicity);
+  auto disc = make_usaw_discretisation_2d(std::move(mesh), fluid, dr, h, scene.source, scene.periodicity);
+  auto& p = disc.particles;
+
+  Clock clock;
+  const auto checkpoint_path = out / "checkpoint.h5";
+  if (options.restart) {
+    if (!std::filesystem::exists(checkpoint_path)) {
+      throw InputError(checkpoint_path.string() + ": no checkpoint to restart from");
+    }
+    restore_state(p, clock, read_checkpoint(checkpoint_path), checkpoint_path.string());
+    disc.index_vertices();
+    disc.refresh();
+    truncate_diagnostics(out / "diagnostics.csv", clock.step);
+  } else {
+    const double g = flow.fluid.gravity.norm();
+    for (std::size_t a = 0; a < p.size(); ++a) {
+      if (p.kind[a] == ParticleKind::free) p.velocity[a] = flow.initial.velocity;
+      if (flow.initial.hydrostatic_level) {
+        p.pressure[a] = std::max(0.0, flow.fluid.rho * g * (*flow.initial.hydrostatic_level - p.position[a].y()));
+      }
+    }
+    clock.next_checkpoint = flow.output.checkpoint_interval > 0.0 ? flow.output.checkpoint_interval
+                                                                  : flow.time.end_time;
+  }
+
+  SnapshotWriter snapshots(out);
+  ProbeWriter probes(flow.probes, out, options.restart);
+  std::FILE* diag = std::fopen((out / "diagnostics.csv").c_str(), options.restart ? "a" : "w");
+  if (!diag) throw std::runtime_error("cannot write " + (out / "diagnostics.csv").string());
+  if (!options.restart) {
+    std::fprintf(diag,
+                 "step,time,dt,kinetic_energy,volume,n_particles,n_free_surface,max_speed,"
+                 "ppe_iterations,ppe_residual,seconds_neighbours,seconds_operators,"
+                 "seconds_ppe_assembly,seconds_ppe_solve,seconds_step\n");
+    snapshots.write(snapshot_fields(p, flow.output.fields), clock.time, clock.step);
+    probes.write(disc, clock.time);
+    clock.next_output = flow.output.interval;
+  }
+
+  ProjectionStep2D stepper(disc, flow, dr);
+  const double end = flow.time.end_time;
+  const double eps = 1e-12 * end;
+  std::int64_t ppe_iterations = 0, n_steps_here = 0;
+  double max_residual = 0.0;
+  StageSeconds total;
+  std::string status = "ok", cause;
+  const auto write_summary = [&]() {
+    std::size_t n_free = 0;
+    for (auto k : p.kind) n_free += k == ParticleKind::free;
+    write_run_summary(out / "summary.json", status, scene.source, cost,
+                      {{"dr", dr}, {"h", h}, {"h_over_dr", scene.numerics.h_over_dr},
+                       {"time", clock.time}, {"end_time", end},
+                       {"n_steps", static_cast<double>(clock.step)},
+                       {"n_steps_this_run", static_cast<double>(n_steps_here)},
+                       {"n_particles", static_cast<double>(p.size())},
+                       {"n_free", static_cast<double>(n_free)},
+                       {"particle_steps", static_cast<double>(n_free) * static_cast<double>(n_steps_here)},
+                       {"ppe_iterations_total", static_cast<double>(ppe_iterations)},
+                       {"ppe_residual_max", max_residual},
+                       {"seconds_neighbours", total.neighbours}, {"seconds_operators", total.operators},
+                       {"seconds_ppe_assembly", total.ppe_assembly}, {"seconds_ppe_solve", total.ppe_solve}},
+                      {{"command", "run"}, {"cause", cause}});
+  };
+  try {
+    while (clock.time < end - eps) {
+      const auto t0 = std::chrono::steady_clock::now();
+      // Land exactly on output and checkpoint times, and on the end.
+      double dt = stepper.allowed_dt();
+      for (double target : {clock.next_output, clock.next_checkpoint, end}) {
+        if (target > clock.time + eps && clock.time + dt > target - eps) dt = target - clock.time;
+      }
+      const StepReport report = stepper.advance(dt, clock.step + 1);
+      ++clock.step;
+      ++n_steps_here;
+      clock.time += dt;
+      ppe_iterations += report.ppe.iterations;
+      max_residual = std::max(max_residual, report.ppe.relative_residual);
+      total.neighbours += report.seconds.neighbours;
+      total.operators += report.seconds.operators;
+      total.ppe_assembly += report.seconds.ppe_assembly;
+      total.ppe_solve += report.seconds.ppe_solve;
+      double kinetic = 0.0, volume = 0.0, max_speed = 0.0;
+      for (std::size_t a = 0; a < p.size(); ++a) {
+        volume += p.volume[a];
+        if (p.kind[a] != ParticleKind::free) continue;
+        kinetic += 0.5 * flow.fluid.rho * p.volume[a] * p.velocity[a].squaredNorm();
+        max_speed = std::max(max_speed, p.velocity[a].norm());
+      }
+      const double step_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::fprintf(diag, "%lld,%.17g,%.17g,%.17g,%.17g,%zu,%d,%.17g,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
+                   static_cast<long long>(clock.step), clock.time, dt, kinetic, volume, p.size(),
+                   report.n_free_surface, max_speed, report.ppe.iterations, report.ppe.relative_residual,
+                   report.seconds.neighbours, report.seconds.operators, report.seconds.ppe_assembly,
+                   report.seconds.ppe_solve, step_seconds);
+      if (clock.time >= clock.next_output - eps) {
+        snapshots.write(snapshot_fields(p, flow.output.fields), clock.time, clock.step);
+        probes.write(disc, clock.time);
+        std::fflush(diag);
+        clock.next_output += flow.output.interval;
+      }
+      if (clock.time >= clock.next_checkpoint - eps) {
+        clock.next_checkpoint = flow.output.checkpoint_interval > 0.0
+                                    ? clock.next_checkpoint + flow.output.checkpoint_interval
+                                    : 2.0 * end;
+        write_checkpoint(checkpoint_path, checkpoint_state(p, clock));
+      }
+      if (options.progress) {
+        const double elapsed = cost.wall_seconds();
+        const double rate = n_steps_here / std::max(elapsed, 1e-9);
+        const double eta = (end - clock.time) / std::max(dt, 1e-300) / std::max(rate, 1e-9);
+        std::fprintf(stderr, "\rt = %.5g / %.5g  step %lld  %.1f steps/s  ETA %.0f s   ", clock.time, end,
+                     static_cast<long long>(clock.step), rate, eta);
+      }
+    }
+  } catch (const RunFailure& e) {
+    status = "failed";
+    cause = e.what();
+  }
+  if (options.progress) std::fprintf(stderr, "\n");
+  std::fclose(diag);
+  if (status == "ok") write_checkpoint(checkpoint_path, checkpoint_state(p, clock));
+  write_summary();
+  if (status != "ok") {
+    std::cerr << "sluice: run failed at step " << clock.step << ", t = " << format_number(clock.time) << ": "
+              << cause << "\n";
+    return 3;
+  }
+  return 0;
+}
+
+}  // namespace sluice

@@ -1,0 +1,110 @@
+// Probes; see probes_2d.hpp.
+#include "probes_2d.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "cell_grid.hpp"
+
+namespace sluice {
+namespace {
+
+template <class T, class Get>
+T shepard(const UsawDiscretisation2D& disc, const Vec2& x, Get&& get, T zero) {
+  const auto& p = disc.particles;
+  T sum = zero;
+  double weight = 0.0;
+  for (std::size_t b = 0; b < p.size(); ++b) {
+    const double r = disc.periodicity.min_image(x - p.position[b]).norm();
+    if (r >= disc.kernel.support()) continue;
+    const double w = p.volume[b] * disc.kernel.w(r);
+    sum += w * get(b);
+    weight += w;
+  }
+  if (weight <= 0.0) return zero * std::numeric_limits<double>::quiet_NaN();
+  return sum / weight;
+}
+
+}  // namespace
+
+double shepard_pressure(const UsawDiscretisation2D& disc, const Vec2& x) {
+  return shepard<double>(disc, x, [&](std::size_t b) { return disc.particles.pressure[b]; }, 0.0);
+}
+
+Vec2 shepard_velocity(const UsawDiscretisation2D& disc, const Vec2& x) {
+  return shepard<Vec2>(disc, x, [&](std::size_t b) { return disc.particles.velocity[b]; }, Vec2::Zero());
+}
+
+ProbeWriter::ProbeWriter(const std::vector<ProbeSpec>& probes, const std::filesystem::path& out_dir, bool append)
+    : probes_(probes) {
+  if (probes_.empty()) return;
+  std::filesystem::create_directories(out_dir / "probes");
+  for (const auto& probe : probes_) {
+    const auto path = out_dir / "probes" / (probe.name + ".csv");
+    const bool existed = std::filesystem::exists(path);
+    std::FILE* f = std::fopen(path.c_str(), append ? "a" : "w");
+    if (!f) throw std::runtime_error("cannot write " + path.string());
+    if (!append || !existed) {
+      switch (probe.kind) {
+        case ProbeSpec::Kind::point:
+          std::fprintf(f, probe.field == "pressure" ? "time,pressure\n" : "time,u,v\n");
+          break;
+        case ProbeSpec::Kind::line:
+          std::fprintf(f, probe.field == "pressure" ? "time,s,x,y,pressure\n" : "time,s,x,y,u,v\n");
+          break;
+        case ProbeSpec::Kind::section:
+          std::fprintf(f, "time,discharge\n");
+          break;
+      }
+    }
+    files_.push_back(f);
+  }
+}
+
+ProbeWriter::~ProbeWriter() {
+  for (auto* f : files_) std::fclose(f);
+}
+
+void ProbeWriter::write(const UsawDiscretisation2D& disc, double time) {
+  for (std::size_t i = 0; i < probes_.size(); ++i) {
+    const auto& probe = probes_[i];
+    std::FILE* f = files_[i];
+    const bool pressure = probe.field == "pressure";
+    if (probe.kind == ProbeSpec::Kind::point) {
+      if (pressure) {
+        std::fprintf(f, "%.17g,%.17g\n", time, shepard_pressure(disc, probe.from));
+      } else {
+        const Vec2 u = shepard_velocity(disc, probe.from);
+        std::fprintf(f, "%.17g,%.17g,%.17g\n", time, u.x(), u.y());
+      }
+      continue;
+    }
+    const Vec2 d = probe.to - probe.from;
+    const double length = d.norm();
+    const Vec2 normal(d.y() / length, -d.x() / length);  // right of from -> to
+    double discharge = 0.0;
+    for (int k = 0; k < probe.n_points; ++k) {
+      const double s = length * k / (probe.n_points - 1);
+      const Vec2 x = probe.from + d * (static_cast<double>(k) / (probe.n_points - 1));
+      if (probe.kind == ProbeSpec::Kind::line) {
+        if (pressure) {
+          std::fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.17g\n", time, s, x.x(), x.y(), shepard_pressure(disc, x));
+        } else {
+          const Vec2 u = shepard_velocity(disc, x);
+          std::fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", time, s, x.x(), x.y(), u.x(), u.y());
+        }
+      } else {
+        // Trapezoid rule; points with no fluid around them (NaN) carry no flow.
+        const Vec2 u = shepard_velocity(disc, x);
+        const double un = u.allFinite() ? u.dot(normal) : 0.0;
+        const double weight = (k == 0 || k == probe.n_points - 1) ? 0.5 : 1.0;
+        discharge += weight * un * length / (probe.n_points - 1);
+      }
+    }
+    if (probe.kind == ProbeSpec::Kind::section) std::fprintf(f, "%.17g,%.17g\n", time, discharge);
+    std::fflush(f);
+  }
+}
+
+}  // namespace sluice

@@ -1,0 +1,258 @@
+// The projection step; see projection_step_2d.hpp for the stages and the equations.
+#include "projection_step_2d.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "format.hpp"
+#include "input_error.hpp"
+#include "sparse_system.hpp"
+#include "usaw_operators.hpp"
+
+namespace sluice {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+bool is_free(const Particles<2>& p, std::size_t a) { return p.kind[a] == ParticleKind::free; }
+
+}  // namespace
+
+ProjectionStep2D::ProjectionStep2D(UsawDiscretisation2D& disc, const FlowSpec& flow, double dr)
+    : disc_(disc), flow_(flow), dr_(dr), linear_solver_(make_linear_solver(flow.pressure.solver)) {}
+
+double ProjectionStep2D::allowed_dt() const {
+  const auto& p = disc_.particles;
+  const double h = disc_.kernel.h();
+  double u_max = 0.0;
+  for (std::size_t a = 0; a < p.size(); ++a) u_max = std::max(u_max, p.velocity[a].norm());
+  const auto& t = flow_.time;
+  double dt = std::min(t.dt_max, t.viscous * h * h / flow_.fluid.nu);
+  if (u_max > 0.0) dt = std::min(dt, t.cfl * h / u_max);
+  const double g = flow_.fluid.gravity.norm();
+  if (g > 0.0) dt = std::min(dt, t.force * std::sqrt(h / g));
+  return dt;
+}
+
+// Stage 2: v~ = v + dt (nu L{u} + g) on free particles (eq. 13, third line, B = nu constant);
+// the wall term uses (du/dn)_as = (u_a - u_s) / dr_as with dr_as = max(r_as . n_s, dr) (eq. 21).
+void ProjectionStep2D::predict_velocity(double dt) {
+  auto& p = disc_.particles;
+  const auto view = disc_.view();
+  const double nu = flow_.fluid.nu;
+  const Vec2 g = flow_.fluid.gravity;
+  predicted_.resize(p.size());
+  const auto n = static_cast<std::ptrdiff_t>(p.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t ia = 0; ia < n; ++ia) {
+    const auto a = static_cast<std::size_t>(ia);
+    if (!is_free(p, a)) {
+      predicted_[a] = dt * g;  // fixed wall: v = 0, its predicted velocity carries the body force
+      continue;
+    }
+    const auto wall_shear = [&](std::size_t, int s) {
+      const double normal_distance = disc_.r_a_to_segment_start(a, s).dot(disc_.mesh.segment_normal[s]);
+      return Vec2(p.velocity[a] / std::max(normal_distance, dr_));
+    };
+    const Vec2 lap = (laplacian_pairs<2, Vec2>(view, {}, p.velocity, a) +
+                      laplacian_boundary_with<2, Vec2>(view, wall_shear, a)) / p.gamma[a];
+    predicted_[a] = p.velocity[a] + dt * (nu * lap + g);
+  }
+}
+
+// Stage 3: D{r} (eq. 10 on the position field) is 2 inside the fluid in 2-D and about 1 at the
+// free surface; below the threshold p = 0 (Lee et al. 2008, Leroy et al. 2014).
+int ProjectionStep2D::detect_free_surface() {
+  auto& p = disc_.particles;
+  const auto n = static_cast<std::ptrdiff_t>(p.size());
+  const double threshold = flow_.pressure.free_surface_threshold;
+  int count = 0;
+#pragma omp parallel for schedule(static) reduction(+ : count)
+  for (std::ptrdiff_t ia = 0; ia < n; ++ia) {
+    const auto a = static_cast<std::size_t>(ia);
+    double div = 0.0;
+    for (const int b : disc_.particle_pairs.of(a)) {
+      const Vec2 r = disc_.view().r_ab(a, static_cast<std::size_t>(b));
+      div -= p.volume[b] * r.dot(disc_.kernel.grad_w(r));
+    }
+    const auto segments = disc_.segment_pairs.of(a);
+    for (std::size_t k = 0; k < segments.size(); ++k) {
+      const int s = segments[k];
+      const Vec2 r_as = disc_.periodicity.min_image(p.position[a] - disc_.mesh.segment_midpoint(s));
+      div += r_as.dot(disc_.grad_gamma[disc_.segment_pairs.offset[a] + k]);
+    }
+    div /= p.gamma[a];
+    p.free_surface[a] = div < threshold ? 1 : 0;
+    count += p.free_surface[a];
+  }
+  return count;
+}
+
+// Stage 4: eq. (28) for walls, every row multiplied by -gamma_a so that the matrix has a
+// positive diagonal and non-positive off-diagonal entries (Jacobi and ILU like that):
+//   sum_b c_ab (p_a - p_b) = -gamma_a rho/dt D_a{v~} - 2 sum_s (dp/dn)_s |grad gamma_as|,
+// c_ab = -2 V_b w'(r_ab)/r_ab > 0, (dp/dn)_s = rho/dt (v~_s - v_wall) . n_s. Free-surface rows
+// are p = 0. Without any free surface the pressure is fixed to 0 at one particle (the PPE with
+// Neumann walls only determines it up to a constant).
+SolveReport ProjectionStep2D::solve_pressure(double dt, StageSeconds& seconds) {
+  auto t0 = std::chrono::steady_clock::now();
+  auto& p = disc_.particles;
+  const auto view = disc_.view();
+  const double rho = flow_.fluid.rho;
+  const auto n_rows = p.size();
+  const auto& mesh = disc_.mesh;
+  std::vector<Vec2> v_s(mesh.n_segments());
+  std::vector<double> dpdn_s(mesh.n_segments());
+  for (std::size_t s = 0; s < mesh.n_segments(); ++s) {
+    const auto [v0, v1] = mesh.segment_vertices[s];
+    v_s[s] = 0.5 * (predicted_[disc_.particle_of_vertex[v0]] + predicted_[disc_.particle_of_vertex[v1]]);
+    dpdn_s[s] = rho / dt * v_s[s].dot(mesh.segment_normal[s]);  // eq. (14), v_wall = 0
+  }
+  bool any_dirichlet = false;
+  for (auto f : p.free_surface) any_dirichlet = any_dirichlet || f;
+  const std::size_t pinned = any_dirichlet ? n_rows : 0;
+
+  SparseSystem A;
+  A.row_start.assign(n_rows + 1, 0);
+  for (std::size_t a = 0; a < n_rows; ++a) {
+    const bool dirichlet = p.free_surface[a] || a == pinned;
+    A.row_start[a + 1] = A.row_start[a] + 1 + (dirichlet ? 0 : static_cast<std::int64_t>(disc_.particle_pairs.of(a).size()));
+  }
+  A.column.resize(static_cast<std::size_t>(A.row_start[n_rows]));
+  A.value.resize(A.column.size());
+  std::vector<double> rhs(n_rows);
+  const auto n = static_cast<std::ptrdiff_t>(n_rows);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t ia = 0; ia < n; ++ia) {
+    const auto a = static_cast<std::size_t>(ia);
+    auto k = static_cast<std::size_t>(A.row_start[a]);
+    if (p.free_surface[a] || a == pinned) {
+      A.column[k] = static_cast<int>(a);
+      A.value[k] = 1.0;
+      rhs[a] = 0.0;
+      continue;
+    }
+    // Columns in increasing order: the diagonal slots in among the sorted neighbours.
+    const auto neighbours = disc_.particle_pairs.of(a);
+    std::vector<std::pair<int, double>> row;
+    row.reserve(neighbours.size() + 1);
+    double diagonal = 0.0;
+    for (const int b : neighbours) {
+      const double c = -2.0 * p.volume[b] * disc_.kernel.dw_over_r(view.r_ab(a, static_cast<std::size_t>(b)).norm());
+      diagonal += c;
+      row.emplace_back(b, -c);
+    }
+    row.emplace_back(static_cast<int>(a), diagonal);
+    std::sort(row.begin(), row.end());
+    for (const auto& [col, val] : row) {
+      A.column[k] = col;
+      A.value[k++] = val;
+    }
+    const double div = divergence<2>(view, predicted_, v_s, a);
+    const double wall = laplacian_boundary<2, double>(view, {}, dpdn_s, a);  // -2 sum (dp/dn)|grad gamma|
+    rhs[a] = -p.gamma[a] * rho / dt * div + wall;
+  }
+  seconds.ppe_assembly += seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
+  pressure_work_.assign(p.pressure.begin(), p.pressure.end());
+  if (!flow_.pressure.warm_start) std::fill(pressure_work_.begin(), pressure_work_.end(), 0.0);
+  const SolveReport report = linear_solver_->solve(A, rhs, pressure_work_);
+  seconds.ppe_solve += seconds_since(t0);
+  if (report.converged) std::copy(pressure_work_.begin(), pressure_work_.end(), p.pressure.begin());
+  return report;
+}
+
+// Stage 5: v = v~ - dt/rho G+{p} on free particles, p_s the mean of its vertices (eq. 5).
+void ProjectionStep2D::correct_velocity(double dt) {
+  auto& p = disc_.particles;
+  const auto view = disc_.view();
+  const auto& mesh = disc_.mesh;
+  std::vector<double> p_s(mesh.n_segments());
+  for (std::size_t s = 0; s < mesh.n_segments(); ++s) {
+    const auto [v0, v1] = mesh.segment_vertices[s];
+    p_s[s] = 0.5 * (p.pressure[disc_.particle_of_vertex[v0]] + p.pressure[disc_.particle_of_vertex[v1]]);
+  }
+  const double scale = dt / flow_.fluid.rho;
+  const auto n = static_cast<std::ptrdiff_t>(p.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t ia = 0; ia < n; ++ia) {
+    const auto a = static_cast<std::size_t>(ia);
+    if (!is_free(p, a)) continue;
+    const Vec2 grad_p = flow_.pressure.gradient == PressureGradient::plus
+                             ? gradient_plus<2, double>(view, p.pressure, p_s, a)
+                             : gradient_minus<2, double>(view, p.pressure, p_s, a);
+    p.velocity[a] = predicted_[a] - scale * grad_p;
+  }
+}
+
+// Stage 6: r += dt v, then dr = -A h |v| dt grad C with grad C = sum_b V_b grad w_ab - grad gamma_a;
+// free-surface particles are not shifted (their concentration gradient is the surface's normal).
+void ProjectionStep2D::advect_and_shift(double dt) {
+  auto& p = disc_.particles;
+  const auto view = disc_.view();
+  const double A = flow_.shifting.coefficient * disc_.kernel.h();
+  std::vector<Vec2> shift(p.size(), Vec2::Zero());
+  const auto n = static_cast<std::ptrdiff_t>(p.size());
+  if (A > 0.0) {
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t ia = 0; ia < n; ++ia) {
+      const auto a = static_cast<std::size_t>(ia);
+      if (!is_free(p, a) || p.free_surface[a]) continue;
+      Vec2 grad_c = Vec2::Zero();
+      for (const int b : disc_.particle_pairs.of(a)) grad_c += p.volume[b] * disc_.kernel.grad_w(view.r_ab(a, static_cast<std::size_t>(b)));
+      for (std::size_t k = disc_.segment_pairs.offset[a]; k < disc_.segment_pairs.offset[a + 1]; ++k) grad_c -= disc_.grad_gamma[k];
+      shift[a] = -A * p.velocity[a].norm() * dt * grad_c;
+    }
+  }
+  for (std::size_t a = 0; a < p.size(); ++a) {
+    if (!is_free(p, a)) continue;
+    p.position[a] = disc_.periodicity.wrap(p.position[a] + dt * p.velocity[a] + shift[a]);
+  }
+}
+
+void ProjectionStep2D::check_finite(std::int64_t step) const {
+  const auto& p = disc_.particles;
+  for (std::size_t a = 0; a < p.size(); ++a) {
+    if (!p.velocity[a].allFinite() || !std::isfinite(p.pressure[a]) || !p.position[a].allFinite()) {
+      throw RunFailure("non-finite value (NaN or inf) at step " + std::to_string(step) +
+                       " in the particle at " + format_point<2>(p.position[a]) +
+                       " (velocity " + format_point<2>(p.velocity[a]) + ", pressure " + format_number(p.pressure[a]) + ")");
+    }
+  }
+}
+
+StepReport ProjectionStep2D::advance(double dt, std::int64_t step) {
+  StepReport report;
+  report.dt = dt;
+  auto t0 = std::chrono::steady_clock::now();
+  predict_velocity(dt);
+  report.n_free_surface = detect_free_surface();
+  report.seconds.operators += seconds_since(t0);
+  report.ppe = solve_pressure(dt, report.seconds);
+  if (!report.ppe.converged) {
+    throw RunFailure("pressure solve failed at step " + std::to_string(step) + ": " + report.ppe.message);
+  }
+  t0 = std::chrono::steady_clock::now();
+  correct_velocity(dt);
+  check_finite(step);
+  advect_and_shift(dt);
+  report.seconds.operators += seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
+  try {
+    if (step % flow_.output.sort_interval == 0) {
+      disc_.sort_by_cell();
+    } else {
+      disc_.refresh();
+    }
+  } catch (const InputError& e) {
+    throw RunFailure("a particle left the domain at step " + std::to_string(step) + ": " + e.what());
+  }
+  report.seconds.neighbours += seconds_since(t0);
+  return report;
+}
+
+}  // namespace sluice

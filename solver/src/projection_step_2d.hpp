@@ -1,0 +1,75 @@
+// One time step of the incompressible SPH scheme with USAW walls (seed paper section 4, eq. 13
+// without k-epsilon and temperature), its stages in the paper's order:
+//   1. time step from the rule of Violeau & Leroy 2015 (advective, viscous, body force);
+//   2. viscous prediction  v~ = v + dt (L{nu, u} + g), no-slip walls through the vertex values
+//      and the wall shear (du/dn)_as = (u_a - u_s) / dr_as (eqs 20, 21);
+//   3. free surface: particles whose position divergence D{r} falls below a threshold get p = 0;
+//   4. pressure Poisson equation L{p} = rho/dt D{v~} (eqs 27, 28) with the wall Neumann condition
+//      (dp/dn)_s = rho/dt (v~_s - v_wall) . n_s (eq. 14), solved by Bi-CGSTAB or UMFPACK;
+//   5. correction v = v~ - dt/rho G+{p} (eq. 5);
+//   6. advection r += dt v, plus Fickian shifting (Lind et al. 2012) with the USAW concentration
+//      gradient sum_b V_b grad w_ab - grad gamma_a, which vanishes on a uniform lattice at a wall;
+//   7. neighbour lists and gamma for the new positions.
+// Walls are fixed: vertex particles keep v = 0 and their predicted velocity is v~_v = dt g, so
+// (dp/dn)_s = rho g . n_s and the hydrostatic state is exact.
+#pragma once
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "linear_solver.hpp"
+#include "scene.hpp"
+#include "usaw_discretisation_2d.hpp"
+
+namespace sluice {
+
+// A failure during a run (PPE divergence, NaN, a particle leaving the domain): the run stops,
+// keeping what it has written.
+class RunFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct StageSeconds {
+  double neighbours = 0.0;
+  double operators = 0.0;
+  double ppe_assembly = 0.0;
+  double ppe_solve = 0.0;
+};
+
+struct StepReport {
+  double dt = 0.0;
+  SolveReport ppe;
+  int n_free_surface = 0;
+  StageSeconds seconds;
+};
+
+class ProjectionStep2D {
+ public:
+  ProjectionStep2D(UsawDiscretisation2D& disc, const FlowSpec& flow, double dr);
+
+  // The time step the rule allows now.
+  double allowed_dt() const;
+
+  // Advances the particles by dt (at most allowed_dt(); the caller may shorten it to land on an
+  // output time). Throws RunFailure.
+  StepReport advance(double dt, std::int64_t step);
+
+ private:
+  void predict_velocity(double dt);
+  int detect_free_surface();
+  SolveReport solve_pressure(double dt, StageSeconds& seconds);
+  void correct_velocity(double dt);
+  void advect_and_shift(double dt);
+  void check_finite(std::int64_t step) const;
+
+  UsawDiscretisation2D& disc_;
+  const FlowSpec& flow_;
+  double dr_;
+  std::unique_ptr<LinearSolver> linear_solver_;
+  std::vector<Vec2> predicted_;  // v~ on every particle
+  std::vector<double> pressure_work_;
+};
+
+}  // namespace sluice

@@ -2,6 +2,8 @@
 // files that know about HDF5.
 #include "snapshot_writer.hpp"
 
+#include "hdf5_support.hpp"
+
 #include <fcntl.h>
 #include <hdf5.h>
 #include <unistd.h>
@@ -25,97 +27,12 @@
 namespace sluice {
 namespace {
 
+using namespace hdf5;
+
 namespace fs = std::filesystem;
 
 constexpr const char* kConnectivity = "connectivity";
 constexpr const char* kPosition = "position";
-
-// Owns one HDF5 identifier and releases it with the matching H5?close.
-class Hid {
- public:
-  Hid(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
-  Hid(Hid&& other) noexcept : id_(other.id_), close_(other.close_) { other.id_ = -1; }
-  Hid(const Hid&) = delete;
-  Hid& operator=(const Hid&) = delete;
-  ~Hid() {
-    if (id_ >= 0) close_(id_);
-  }
-  hid_t get() const { return id_; }
-  // Closing the file flushes it, so its failure is a failed write and must be seen.
-  herr_t close() {
-    const herr_t status = id_ >= 0 ? close_(id_) : 0;
-    id_ = -1;
-    return status;
-  }
-
- private:
-  hid_t id_;
-  herr_t (*close_)(hid_t);
-};
-
-// HDF5 prints its error stack to stderr by default; here every failure becomes an exception
-// carrying HDF5's innermost message instead.
-class QuietHdf5 {
- public:
-  QuietHdf5() {
-    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  QuietHdf5(const QuietHdf5&) = delete;
-  QuietHdf5& operator=(const QuietHdf5&) = delete;
-  ~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
-
- private:
-  H5E_auto2_t func_ = nullptr;
-  void* data_ = nullptr;
-};
-
-// The most specific message on HDF5's error stack. Must be called right after the failing call:
-// the next HDF5 call clears the stack.
-std::string hdf5_detail() {
-  std::string detail;
-  H5Ewalk2(
-      H5E_DEFAULT, H5E_WALK_UPWARD,
-      [](unsigned n, const H5E_error2_t* error, void* out) -> herr_t {
-        if (n == 0 && error->desc != nullptr) *static_cast<std::string*>(out) = error->desc;
-        return 0;
-      },
-      &detail);
-  return detail.empty() ? "" : " (HDF5: " + detail + ")";
-}
-
-Hid checked(hid_t id, herr_t (*close)(hid_t), const std::string& what) {
-  if (id < 0) throw std::runtime_error(what + hdf5_detail());
-  return Hid(id, close);
-}
-
-void checked(herr_t status, const std::string& what) {
-  if (status < 0) throw std::runtime_error(what + hdf5_detail());
-}
-
-// Synced before the rename, so that even after a crash the target is the old file or the whole
-// new one; rename within a directory is atomic on POSIX file systems.
-void commit(const fs::path& tmp, const fs::path& target) {
-  const int fd = ::open(tmp.c_str(), O_RDONLY);
-  if (fd < 0 || ::fsync(fd) != 0) {
-    const std::string reason = std::strerror(errno);
-    if (fd >= 0) ::close(fd);
-    throw std::runtime_error("snapshot: cannot sync " + tmp.string() + ": " + reason);
-  }
-  ::close(fd);
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    throw std::runtime_error("snapshot: cannot rename " + tmp.string() + " to " + target.string() +
-                             ": " + ec.message());
-  }
-  // Best effort: the rename has happened; syncing the directory only makes it survive a crash.
-  const int dir_fd = ::open(target.parent_path().c_str(), O_RDONLY | O_DIRECTORY);
-  if (dir_fd >= 0) {
-    ::fsync(dir_fd);
-    ::close(dir_fd);
-  }
-}
 
 std::string snapshot_name(std::int64_t step) {
   char name[32];
@@ -406,7 +323,7 @@ void SnapshotWriter::write(const FieldSet& fields, double time, std::int64_t ste
   try {
     Record record = write_snapshot_file(tmp, fields, time, step);
     record.file = name;
-    commit(tmp, file);
+    commit(tmp, file, "snapshot");
     records_.erase(records_.lower_bound(step), records_.end());
     records_[step] = std::move(record);
 
@@ -416,7 +333,7 @@ void SnapshotWriter::write(const FieldSet& fields, double time, std::int64_t ste
       out.close();
       if (!out) throw std::runtime_error("snapshot: cannot write " + index_tmp.string());
     }
-    commit(index_tmp, index);
+    commit(index_tmp, index, "snapshot");
   } catch (...) {
     std::error_code ec;
     fs::remove(tmp, ec);

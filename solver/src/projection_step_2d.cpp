@@ -70,13 +70,14 @@ int ProjectionStep2D::detect_free_surface() {
   auto& p = disc_.particles;
   const auto n = static_cast<std::ptrdiff_t>(p.size());
   const double threshold = flow_.pressure.free_surface_threshold;
+  const auto view = disc_.view();
   int count = 0;
 #pragma omp parallel for schedule(static) reduction(+ : count)
   for (std::ptrdiff_t ia = 0; ia < n; ++ia) {
     const auto a = static_cast<std::size_t>(ia);
     double div = 0.0;
     for (const int b : disc_.particle_pairs.of(a)) {
-      const Vec2 r = disc_.view().r_ab(a, static_cast<std::size_t>(b));
+      const Vec2 r = view.r_ab(a, static_cast<std::size_t>(b));
       div -= p.volume[b] * r.dot(disc_.kernel.grad_w(r));
     }
     const auto segments = disc_.segment_pairs.of(a);
@@ -116,7 +117,7 @@ SolveReport ProjectionStep2D::solve_pressure(double dt, StageSeconds& seconds) {
   for (auto f : p.free_surface) any_dirichlet = any_dirichlet || f;
   const std::size_t pinned = any_dirichlet ? n_rows : 0;
 
-  SparseSystem A;
+  SparseSystem& A = matrix_;  // a member, so its storage is reused from step to step
   A.row_start.assign(n_rows + 1, 0);
   for (std::size_t a = 0; a < n_rows; ++a) {
     const bool dirichlet = p.free_surface[a] || a == pinned;
@@ -124,7 +125,8 @@ SolveReport ProjectionStep2D::solve_pressure(double dt, StageSeconds& seconds) {
   }
   A.column.resize(static_cast<std::size_t>(A.row_start[n_rows]));
   A.value.resize(A.column.size());
-  std::vector<double> rhs(n_rows);
+  std::vector<double>& rhs = rhs_;
+  rhs.assign(n_rows, 0.0);
   const auto n = static_cast<std::ptrdiff_t>(n_rows);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t ia = 0; ia < n; ++ia) {
@@ -138,8 +140,8 @@ SolveReport ProjectionStep2D::solve_pressure(double dt, StageSeconds& seconds) {
     }
     // Columns in increasing order: the diagonal slots in among the sorted neighbours.
     const auto neighbours = disc_.particle_pairs.of(a);
-    std::vector<std::pair<int, double>> row;
-    row.reserve(neighbours.size() + 1);
+    thread_local std::vector<std::pair<int, double>> row;  // reused: no allocation per particle
+    row.clear();
     double diagonal = 0.0;
     for (const int b : neighbours) {
       const double c = -2.0 * p.volume[b] * disc_.kernel.dw_over_r(view.r_ab(a, static_cast<std::size_t>(b)).norm());

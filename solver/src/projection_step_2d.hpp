@@ -19,6 +19,7 @@
 #include <string>
 
 #include "linear_solver.hpp"
+#include "sparse_system.hpp"
 #include "scene.hpp"
 #include "usaw_discretisation_2d.hpp"
 
@@ -70,6 +71,8 @@ class ProjectionStep2D {
   std::unique_ptr<LinearSolver> linear_solver_;
   std::vector<Vec2> predicted_;  // v~ on every particle
   std::vector<double> pressure_work_;
+  SparseSystem matrix_;
+  std::vector<double> rhs_;
 };
 
 }  // namespace sluice

@@ -27,15 +27,6 @@ namespace fs = std::filesystem;
 constexpr const char* kFormat = "sluice checkpoint";
 constexpr std::int32_t kFormatVersion = 1;
 
-void write_attribute(hid_t loc, const char* name, hid_t file_type, hid_t mem_type,
-                     const void* value, const std::string& where) {
-  const std::string what = where + ": cannot write attribute " + name;
-  const Hid space = checked(H5Screate(H5S_SCALAR), H5Sclose, what);
-  const Hid attr = checked(H5Acreate2(loc, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
-                           H5Aclose, what);
-  checked(H5Awrite(attr.get(), mem_type, value), what);
-}
-
 void write_string_attribute(hid_t loc, const char* name, const std::string& value,
                             const std::string& where) {
   const Hid type = checked(H5Tcopy(H5T_C_S1), H5Tclose, where);

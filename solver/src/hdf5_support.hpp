@@ -106,4 +106,14 @@ inline void commit(const fs::path& tmp, const fs::path& target, const std::strin
   }
 }
 
+// A scalar attribute of the given type on loc.
+inline void write_attribute(hid_t loc, const char* name, hid_t file_type, hid_t mem_type,
+                     const void* value, const std::string& where) {
+  const std::string what = where + ": cannot write attribute " + name;
+  const Hid space = checked(H5Screate(H5S_SCALAR), H5Sclose, what);
+  const Hid attr = checked(H5Acreate2(loc, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                           H5Aclose, what);
+  checked(H5Awrite(attr.get(), mem_type, value), what);
+}
+
 }  // namespace sluice::hdf5

@@ -200,13 +200,13 @@ void ProjectionStep2D::advect_and_shift(double dt) {
   std::vector<Vec2> shift(p.size(), Vec2::Zero());
   const auto n = static_cast<std::ptrdiff_t>(p.size());
   if (A > 0.0) {
+    // grad C = sum_b V_b grad w_ab - grad gamma_a = (gamma_a / 2) G+{1} (eq. 5).
+    const std::vector<double> one(p.size(), 1.0), one_s(disc_.mesh.n_segments(), 1.0);
 #pragma omp parallel for schedule(static)
     for (std::ptrdiff_t ia = 0; ia < n; ++ia) {
       const auto a = static_cast<std::size_t>(ia);
       if (!is_free(p, a) || p.free_surface[a]) continue;
-      Vec2 grad_c = Vec2::Zero();
-      for (const int b : disc_.particle_pairs.of(a)) grad_c += p.volume[b] * disc_.kernel.grad_w(view.r_ab(a, static_cast<std::size_t>(b)));
-      for (std::size_t k = disc_.segment_pairs.offset[a]; k < disc_.segment_pairs.offset[a + 1]; ++k) grad_c -= disc_.grad_gamma[k];
+      const Vec2 grad_c = 0.5 * p.gamma[a] * gradient_plus<2, double>(view, one, one_s, a);
       shift[a] = -A * p.velocity[a].norm() * dt * grad_c;
     }
   }

@@ -56,15 +56,6 @@ std::optional<std::int64_t> step_of(const std::string& name) {
   return step;
 }
 
-void write_attribute(hid_t loc, const char* name, hid_t file_type, hid_t mem_type,
-                     const void* value, const std::string& where) {
-  const std::string what = where + ": cannot write attribute " + name;
-  const Hid space = checked(H5Screate(H5S_SCALAR), H5Sclose, what);
-  const Hid attr = checked(H5Acreate2(loc, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
-                           H5Aclose, what);
-  checked(H5Awrite(attr.get(), mem_type, value), what);
-}
-
 void write_dataset(hid_t loc, const std::string& name, hid_t file_type, hid_t mem_type,
                    const std::vector<hsize_t>& dims, const void* data, std::size_t count,
                    const std::string& where) {

@@ -27,7 +27,21 @@ struct OpeningSpec {
   enum class Profile { uniform, parabolic };
   Profile profile = Profile::uniform;
   double speed = 0.0;     // uniform: the normal speed; parabolic: the mean normal speed over the opening
+  // A time table of that speed, [t, speed] pairs with increasing t: linear in between, the end
+  // values outside (a ramp lets an inflow start without an impulsive pressure). Empty: speed.
+  std::vector<Vec2> speed_table;
   double pressure = 0.0;  // pressure openings: p on the opening
+
+  double speed_at(double t) const {
+    if (speed_table.empty()) return speed;
+    if (t <= speed_table.front().x()) return speed_table.front().y();
+    for (std::size_t i = 1; i < speed_table.size(); ++i) {
+      const Vec2& a = speed_table[i - 1];
+      const Vec2& b = speed_table[i];
+      if (t <= b.x()) return a.y() + (b.y() - a.y()) * (t - a.x()) / (b.x() - a.x());
+    }
+    return speed_table.back().y();
+  }
 };
 
 struct PolylineSpec {

@@ -102,6 +102,21 @@ void truncate_diagnostics(const std::filesystem::path& path, std::int64_t last_s
   std::ofstream(path) << kept.str();
 }
 
+// Probe rows (first column: time) written after the checkpoint a restart resumes from.
+void truncate_after_time(const std::filesystem::path& path, double last_time) {
+  if (!std::filesystem::exists(path)) return;
+  std::ifstream in(path);
+  std::ostringstream kept;
+  std::string line;
+  bool header = true;
+  while (std::getline(in, line)) {
+    if (header || std::stod(line.substr(0, line.find(','))) <= last_time) kept << line << "\n";
+    header = false;
+  }
+  in.close();
+  std::ofstream(path) << kept.str();
+}
+
 }  // namespace
 
 int run_flow_2d(const Scene& scene, const FlowRunOptions& options) {
@@ -130,6 +145,7 @@ int run_flow_2d(const Scene& scene, const FlowRunOptions& options) {
     disc.refresh();
     truncate_diagnostics(out / "diagnostics.csv", clock.step);
     truncate_diagnostics(out / "mass_ledger.csv", clock.step);
+    for (const auto& probe : flow.probes) truncate_after_time(out / "probes" / (probe.name + ".csv"), clock.time);
   } else {
     const double g = flow.fluid.gravity.norm();
     for (std::size_t a = 0; a < p.size(); ++a) {
@@ -230,7 +246,7 @@ int run_flow_2d(const Scene& scene, const FlowRunOptions& options) {
       for (double target : {clock.next_output, clock.next_checkpoint, end}) {
         if (target > clock.time + eps && clock.time + dt > target - eps) dt = target - clock.time;
       }
-      const StepReport report = stepper.advance(dt, clock.step + 1);
+      const StepReport report = stepper.advance(dt, clock.step + 1, clock.time);
       ++clock.step;
       ++n_steps_here;
       clock.time += dt;
@@ -266,10 +282,11 @@ int run_flow_2d(const Scene& scene, const FlowRunOptions& options) {
         worst_closure = std::max(worst_closure, std::abs(closure));
         std::fprintf(ledger_file, ",%.17g\n", closure);
       }
-      if (clock.time >= clock.next_output - eps) {
+      const bool output_now = clock.time >= clock.next_output - eps;
+      if (output_now || flow.output.probe_every_step) probes.write(disc, clock.time);
+      if (output_now) {
         if (ledger_file) std::fflush(ledger_file);
         snapshots.write(snapshot_fields(p, flow.output.fields), clock.time, clock.step);
-        probes.write(disc, clock.time);
         std::fflush(diag);
         clock.next_output += flow.output.interval;
       }

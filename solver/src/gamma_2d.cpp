@@ -61,16 +61,31 @@ SegmentGamma segment_gamma_2d(const Vec2& r_a, const Vec2& v0, const Vec2& v1, d
   const double grad_magnitude =
       7.0 / (4.0 * kPi * h) * (line_integral_G(t1c, delta) - line_integral_G(t0c, delta));
   out.grad_gamma_as = grad_magnitude * n;
-  // On the segment's own line the subtended angle and the d-weighted term both vanish.
   if (delta > kTinyDistance) {
     out.gamma_as = (std::atan(t1c / d) - std::atan(t0c / d)) / (2.0 * kPi) -
                    7.0 / (4.0 * kPi) * d * (line_integral_H(t1c, delta) - line_integral_H(t0c, delta));
+  } else {
+    // On the segment's own line: the limit from the fluid side (d -> 0+), where atan(t / d) tends
+    // to (pi / 2) sign(t) and the d-weighted term vanishes; 1/2 inside the segment, 0 beyond its
+    // ends. At an end point (t = 0) the limit depends on the direction; gamma_free_2d takes a
+    // particle sitting on a mesh vertex to the vertex value instead.
+    const auto sign = [](double t) { return t > 0.0 ? 1.0 : (t < 0.0 ? -1.0 : 0.0); };
+    out.gamma_as = 0.25 * (sign(t1c) - sign(t0c));
   }
   return out;
 }
 
 double gamma_free_2d(const Vec2& r_a, const BoundaryMesh2D& mesh, std::span<const int> segments,
                      double h, const Periodicity<2>& periodicity) {
+  // A free particle released at an opening's vertex (seed section 5.1) sits on it: its gamma is
+  // the vertex's, theta_v / (2 pi) less the other segments (the limit from inside the fluid).
+  for (const int s : segments) {
+    for (const int v : mesh.segment_vertices[static_cast<std::size_t>(s)]) {
+      if (periodicity.min_image(r_a - mesh.vertex[static_cast<std::size_t>(v)]).norm() <= kTinyDistance * h) {
+        return gamma_vertex_2d(v, mesh, segments, h, periodicity);
+      }
+    }
+  }
   double gamma = 1.0;
   for (const int s : segments) {
     gamma -= segment_gamma_2d(image_near_segment(r_a, mesh, s, periodicity), mesh.segment_start(s),

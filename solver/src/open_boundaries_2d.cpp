@@ -68,11 +68,12 @@ Vec2 OpenBoundaries2D::vertex_normal(int v) const {
 double OpenBoundaries2D::normal_speed(int v) const {
   const auto& mesh = disc_.mesh;
   const auto& spec = mesh.polyline_opening[static_cast<std::size_t>(mesh.vertex_polyline[static_cast<std::size_t>(v)])];
-  if (spec.profile == OpeningSpec::Profile::uniform) return spec.speed;
+  const double speed = spec.speed_at(time_);
+  if (spec.profile == OpeningSpec::Profile::uniform) return speed;
   const double s = mesh.vertex_arc[static_cast<std::size_t>(v)];
   // 6 s (1 - s) has mean 1 over [0, 1]; the factor makes the discrete flux through the opening's
   // segments (trapezoidal on the vertices) equal to speed times its length.
-  return parabolic_scale_[static_cast<std::size_t>(mesh.vertex_polyline[static_cast<std::size_t>(v)])] * 6.0 * spec.speed * s * (1.0 - s);
+  return parabolic_scale_[static_cast<std::size_t>(mesh.vertex_polyline[static_cast<std::size_t>(v)])] * 6.0 * speed * s * (1.0 - s);
 }
 
 Vec2 OpenBoundaries2D::vertex_velocity(std::size_t a) const {
@@ -197,8 +198,19 @@ void OpenBoundaries2D::exchange_mass(double dt) {
       flux += mesh.segment_length[static_cast<std::size_t>(s)] * u_s.dot(mesh.segment_normal[static_cast<std::size_t>(s)]) / n_open;
     }
     auto& entry = ledger_[static_cast<std::size_t>(opening)];
-    (flux > 0.0 ? entry.mass_in : entry.mass_out) += rho_ * dt * std::abs(flux);
-    p.volume[a] += dt * flux + gained[a];
+    // At an outflow vertex eq. (15) takes the flux of the vertex velocity, the Shepard mean of
+    // eq. (26), while the mass comes back with the particles that actually cross. The two differ
+    // where the velocity varies across the kernel support (next to a no-slip wall the Shepard
+    // mean is the faster fluid further in), and the difference accumulates: in the open channel
+    // the vertex beside the outlet's corner reached -3.5 m_ref (a negative volume in every
+    // operator around it) and the run blew up at t = 3.9 s. The vertex mass is therefore kept in
+    // the inlet's band [-m_ref/2, +m_ref/2]: the outflow there follows the particles, the ledger
+    // counts what actually left.
+    const double before = p.volume[a] + gained[a];
+    double change = dt * flux;
+    if (flux <= 0.0) change = std::clamp(before + change, std::min(before, -0.5 * v_ref), 0.5 * v_ref) - before;
+    (change > 0.0 ? entry.mass_in : entry.mass_out) += rho_ * std::abs(change);
+    p.volume[a] += change + gained[a];
     if (flux > 0.0 && p.volume[a] > 0.5 * v_ref) {
       released.push_back({p.position[a], p.velocity[a], p.pressure[a]});
       p.volume[a] -= v_ref;

@@ -34,6 +34,8 @@ class OpenBoundaries2D {
   OpenBoundaries2D(UsawDiscretisation2D& disc, double rho, double dr);
 
   bool any() const { return !ledger_.empty(); }
+  // The time the imposed values are taken at (time tables): t^{n+1} for the step to n+1.
+  void set_time(double t) { time_ = t; }
   bool is_open_vertex(std::size_t a) const;
 
   // The Eulerian velocity the vertex particle a imposes (velocity openings), or the Shepard mean
@@ -65,6 +67,7 @@ class OpenBoundaries2D {
 
   UsawDiscretisation2D& disc_;
   double rho_, dr_;
+  double time_ = 0.0;
   std::vector<OpeningLedger> ledger_;
   std::vector<int> ledger_of_polyline_;
   std::vector<double> parabolic_scale_;  // per polyline

@@ -474,8 +474,9 @@ void ProjectionStep2D::check_finite(std::int64_t step) const {
   }
 }
 
-StepReport ProjectionStep2D::advance(double dt, std::int64_t step) {
+StepReport ProjectionStep2D::advance(double dt, std::int64_t step, double time) {
   StepReport report;
+  open_.set_time(time + dt);  // the openings impose their values of t^{n+1}
   report.dt = dt;
   auto t0 = std::chrono::steady_clock::now();
   mark_dry_vertices();

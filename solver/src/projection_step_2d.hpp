@@ -61,9 +61,9 @@ class ProjectionStep2D {
   // The time step the rule allows now.
   double allowed_dt() const;
 
-  // Advances the particles by dt (at most allowed_dt(); the caller may shorten it to land on an
-  // output time). Throws RunFailure.
-  StepReport advance(double dt, std::int64_t step);
+  // Advances the particles from time to time + dt (dt at most allowed_dt(); the caller may shorten
+  // it to land on an output time). Throws RunFailure.
+  StepReport advance(double dt, std::int64_t step, double time);
 
   const OpenBoundaries2D& open_boundaries() const { return open_; }
   OpenBoundaries2D& open_boundaries() { return open_; }

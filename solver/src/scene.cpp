@@ -30,6 +30,8 @@ class TableReader {
     return table_.contains(key);
   }
 
+  bool is_array(const std::string& key) const { return table_.get_as<toml::array>(key) != nullptr; }
+
   double number(const std::string& key, std::optional<double> fallback = std::nullopt) {
     used_.insert(key);
     const toml::node* node = table_.get(key);
@@ -228,7 +230,21 @@ PolylineSpec read_boundary(toml::table& t, const std::string& path, const std::s
     } else {
       r.fail("profile", "= \"" + profile + "\" is not a velocity profile (known: uniform, parabolic)");
     }
-    line.opening.speed = r.number("speed");
+    if (r.is_array("speed")) {
+      // [[t0, U0], [t1, U1], ...]: a time table
+      line.opening.speed_table = r.points("speed");
+      const auto& table = line.opening.speed_table;
+      if (table.empty()) r.fail("speed", "is an empty time table: give [[t, speed], ...] or a number");
+      for (std::size_t i = 1; i < table.size(); ++i) {
+        if (!(table[i].x() > table[i - 1].x())) {
+          r.fail("speed", "time table: t = " + format_number(table[i].x()) + " at entry " + std::to_string(i) +
+                          " does not follow t = " + format_number(table[i - 1].x()) + " (times must increase)");
+        }
+      }
+      line.opening.speed = table.front().y();
+    } else {
+      line.opening.speed = r.number("speed");
+    }
     if (!std::isfinite(line.opening.speed)) r.fail("speed", "must be finite");
   } else if (kind == "pressure") {
     // eqs (25)-(26): a constant pressure on the opening.
@@ -373,6 +389,7 @@ FlowSpec read_flow(toml::table& root, TableReader& top, const std::string& file)
     TableReader r(top.subtable_or_empty("output"), "output", file);
     flow.output.interval = r.positive("interval", flow.time.end_time / 10.0);
     flow.output.checkpoint_interval = r.non_negative("checkpoint_interval", 0.0);
+    flow.output.probe_every_step = r.boolean("probe_every_step", false);
     flow.output.fields = r.strings("fields", flow.output.fields);
     for (const auto& f : flow.output.fields) {
       if (f != "velocity" && f != "pressure" && f != "gamma" && f != "kind" && f != "free_surface" && f != "volume") {

@@ -76,6 +76,7 @@ struct ShiftingOptions {
 
 struct OutputOptions {
   double interval = 0.1;              // snapshots, probes
+  bool probe_every_step = false;      // probes after every step too: time averages of noisy fields
   double checkpoint_interval = 0.0;   // 0: only at the end
   std::vector<std::string> fields = {"velocity", "pressure", "gamma", "kind", "free_surface"};
   int sort_interval = 20;             // steps between re-sorting particles by cell

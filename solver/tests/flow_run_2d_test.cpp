@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "checkpoint.hpp"
+#include "particles.hpp"
 #include "scene.hpp"
 
 namespace sluice {
@@ -120,6 +121,12 @@ gravity = [0.0, 0.0]
 end = 1.0
 [output]
 interval = 0.5
+probe_every_step = true
+[[probe]]
+name = "discharge"
+kind = "section"
+from = [1.0, 0.0]
+to = [1.0, 1.0]
 )";
 
 TEST(FlowRun2D, OpeningsExchangeParticlesAndTheMassLedgerCloses) {
@@ -141,6 +148,26 @@ TEST(FlowRun2D, OpeningsExchangeParticlesAndTheMassLedgerCloses) {
   EXPECT_LT(std::abs(cells[12]), 1e-12 * mass * 100);     // the ledger closes to round-off
 }
 
+// Open-vertex masses stay in [-m_ref/2, +m_ref/2] (m_ref/rho = dr^2) after six flow-through
+// times of the channel: eq. (15) at an outflow vertex takes the flux of the Shepard velocity while
+// the mass comes back with the particles that cross, and without the band the two drift apart.
+TEST(FlowRun2D, OpenVertexMassesStayInTheReleaseBand) {
+  const auto dir = fresh_dir("open_band");
+  ASSERT_EQ(run_flow_2d(parse_scene(kOpenChannel, "open.toml", {"time.end=12.0", "output.interval=12.0"}), {dir}), 0);
+  const auto c = read_checkpoint(dir / "checkpoint.h5");
+  const auto& volume = c.real.at("volume");
+  const auto& kind = c.integer.at("kind");
+  double lowest = 0.0, highest = 0.0;
+  for (std::size_t a = 0; a < volume.size(); ++a) {
+    if (kind[a] == static_cast<int>(ParticleKind::free)) continue;
+    lowest = std::min(lowest, volume[a]);
+    highest = std::max(highest, volume[a]);
+  }
+  const double v_ref = 0.1 * 0.1;
+  EXPECT_GE(lowest, -0.5 * v_ref * (1 + 1e-12));
+  EXPECT_LE(highest, 0.5 * v_ref * (1 + 1e-12));
+}
+
 // Runs the scene to its end, and again split at t = 0.5 (an output time, where the uninterrupted
 // run lands too) and resumed; the two end checkpoints must agree bit for bit.
 void expect_restart_reproduces(const std::string& scene, const std::string& name) {
@@ -158,14 +185,15 @@ void expect_restart_reproduces(const std::string& scene, const std::string& name
     EXPECT_EQ(std::memcmp(a.real.at(field).data(), b.real.at(field).data(), a.real.at(field).size() * sizeof(double)), 0)
         << field << " differs after the restart";
   }
-  // The time series have one row per step, none repeated.
-  for (const char* series : {"diagnostics.csv", "mass_ledger.csv"}) {
+  // The time series have one row per step, none repeated; a probe written every step has one more
+  // (t = 0).
+  for (const char* series : {"diagnostics.csv", "mass_ledger.csv", "probes/discharge.csv"}) {
     if (!std::filesystem::exists(whole / series)) continue;
     std::ifstream in(split / series);
     std::string line;
     long rows = -1;
     while (std::getline(in, line)) ++rows;
-    EXPECT_EQ(rows, a.counters.at("step")) << series;
+    EXPECT_EQ(rows, a.counters.at("step") + (std::string(series).starts_with("probes") ? 1 : 0)) << series;
   }
 }
 

@@ -88,6 +88,24 @@ TEST(Gamma2D, OneFarFromWallsAndFlatWallProfile) {
   EXPECT_NEAR(gamma_free_2d({1.0, 1e-9 * h}, m, all_segments(m), h), 0.5, 1e-8);
 }
 
+// A free particle released at an opening's vertex (seed section 5.1) sits on the boundary line:
+// gamma there is the limit from the fluid side, 1/2 at a flat boundary, 1/4 at a right-angled
+// corner, and 1 - (contributions of the other segments) on a line's extension. The closed form
+// at d = 0 otherwise drops the subtended angle and returns 1 (the particle then looked like a
+// free surface, D{r} = 1, and had p = 0 at the inlet).
+TEST(Gamma2D, OnTheBoundaryLineIsTheLimitFromTheFluidSide) {
+  const std::vector<Vec2> box = {{0, 0}, {2, 0}, {2, 2}, {0, 2}};
+  const auto m = mesh_of(box, dr);
+  for (const Vec2& x : {Vec2(1.0, 0.0), Vec2(1.0 + 0.5 * dr, 0.0), Vec2(0.0, 1.0 + 0.3 * dr),
+                        Vec2(0.5 * h, 0.0), Vec2(0.0, 0.0), Vec2(2.0, 2.0)}) {
+    const Vec2 inward = (Vec2(1.0, 1.0) - x).normalized();
+    const double inside = gamma_free_2d(x + 1e-10 * h * inward, m, all_segments(m), h);
+    EXPECT_NEAR(gamma_free_2d(x, m, all_segments(m), h), inside, 1e-7) << "at " << x.transpose();  // O(1e-10) away: round-off of the angles
+  }
+  EXPECT_NEAR(gamma_free_2d({1.0, 0.0}, m, all_segments(m), h), 0.5, 1e-12);
+  EXPECT_NEAR(gamma_free_2d({0.0, 0.0}, m, all_segments(m), h), 0.25, 1e-12);
+}
+
 TEST(Gamma2D, VertexValueIsThetaOverTwoPi) {
   for (const auto* loop : {&kLShape, &kWedge}) {
     const auto m = mesh_of(*loop, 0.025);

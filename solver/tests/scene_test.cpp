@@ -54,6 +54,26 @@ TEST(Scene, AppliesOverrides) {
   EXPECT_EQ(s.boundaries[0].name, "outer");
 }
 
+// An opening's speed may be a time table: linear between its entries, the end values outside.
+TEST(Scene, ReadsASpeedTimeTable) {
+  const auto s = parse_scene(kScene, "case.toml", {"boundary.0.kind=velocity", "boundary.0.speed=[[0.0, 0.0], [0.5, 2.0], [1, 1]]"});
+  const OpeningSpec& o = s.boundaries[0].opening;
+  ASSERT_EQ(o.speed_table.size(), 3u);
+  EXPECT_DOUBLE_EQ(o.speed_at(-1.0), 0.0);
+  EXPECT_DOUBLE_EQ(o.speed_at(0.25), 1.0);
+  EXPECT_DOUBLE_EQ(o.speed_at(0.5), 2.0);
+  EXPECT_DOUBLE_EQ(o.speed_at(0.75), 1.5);
+  EXPECT_DOUBLE_EQ(o.speed_at(7.0), 1.0);
+  const auto constant = parse_scene(kScene, "case.toml", {"boundary.0.kind=velocity", "boundary.0.speed=1.5"});
+  EXPECT_DOUBLE_EQ(constant.boundaries[0].opening.speed_at(3.0), 1.5);
+  EXPECT_NE(error_of(kScene, {"boundary.0.kind=velocity", "boundary.0.speed=[[0.0, 1.0], [0.0, 2.0]]"}).find("times must increase"),
+            std::string::npos);
+  EXPECT_NE(error_of(kScene, {"boundary.0.kind=velocity", "boundary.0.speed=[]"}).find("'boundary.0.speed' is an empty time table"),
+            std::string::npos);
+  EXPECT_NE(error_of(kScene, {"boundary.0.kind=velocity", "boundary.0.speed=[[0.0, 1.0, 3.0]]"}).find("'boundary.0.speed[0]'"),
+            std::string::npos);
+}
+
 TEST(Scene, NamesTheKeyOfBadInput) {
   EXPECT_NE(error_of(kScene, {"numerics.dx=0.1"}).find("unknown key 'numerics.dx'"), std::string::npos);
   EXPECT_NE(error_of(kScene, {"numerics.dr=-1"}).find("'numerics.dr' = -1"), std::string::npos);

@@ -54,6 +54,7 @@ add_executable(sluice_unit_tests
   tests/snapshot_writer_test.cpp
   tests/checkpoint_test.cpp
   tests/flow_run_2d_test.cpp
+  tests/open_boundaries_2d_test.cpp
 )
 target_link_libraries(sluice_unit_tests PRIVATE sluice_core GTest::gtest_main tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 target_link_libraries(sluice_unit_tests PRIVATE HDF5::HDF5)

@@ -30,7 +30,16 @@ struct OpeningSpec {
   // A time table of that speed, [t, speed] pairs with increasing t: linear in between, the end
   // values outside (a ramp lets an inflow start without an impulsive pressure). Empty: speed.
   std::vector<Vec2> speed_table;
-  double pressure = 0.0;  // pressure openings: p on the opening
+  // Pressure openings (eqs 25-26, section 5.4): what p_v and p_s are.
+  //   constant:    p = pressure;
+  //   hydrostatic: p = max(0, rho |g| (level - z)), z = x . (-g / |g|) the elevation along -g;
+  //   bernoulli:   p_v = -rho |u_v|^2 / 2 with u_v the Shepard velocity of eq. (26) (section 7.1);
+  //   radiative:   Orlanski (eqs 23-24) at the celerity C, p_s starting from pressure.
+  enum class PressureCondition { constant, hydrostatic, bernoulli, radiative };
+  PressureCondition condition = PressureCondition::constant;
+  double pressure = 0.0;  // constant: p on the opening; radiative: the initial p_s
+  double level = 0.0;     // hydrostatic: the free-surface elevation along -g, m
+  double celerity = 0.0;  // radiative: C of eq. (23), m/s
 
   double speed_at(double t) const {
     if (speed_table.empty()) return speed;

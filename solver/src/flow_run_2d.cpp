@@ -188,6 +188,21 @@ int run_flow_2d(const Scene& scene, const FlowRunOptions& options) {
       ledger[i].removed = restored->counters.at(key + "_removed");
     }
   }
+  // The Orlanski state p_s^n of radiative segments (eq. 24): a resumed run continues from it.
+  const auto radiative_key = [](std::size_t s) { return "radiative_pressure_" + std::to_string(s); };
+  if (restored && openings.any()) {
+    std::vector<double> p_s = openings.radiative_pressures();
+    for (std::size_t s = 0; s < p_s.size(); ++s) {
+      if (!openings.is_radiative(static_cast<int>(s))) continue;
+      const auto found = restored->scalars.find(radiative_key(s));
+      if (found == restored->scalars.end()) {
+        throw InputError(checkpoint_path.string() + ": checkpoint has no scalar '" +
+                         radiative_key(s) + "' (the radiative opening's pressure state)");
+      }
+      p_s[s] = found->second;
+    }
+    openings.restore_radiative_pressures(p_s);
+  }
   const auto state = [&]() {
     FieldSet f = checkpoint_state(p, clock);
     f.scalars["ledger_initial_mass"] = initial_mass;
@@ -197,6 +212,10 @@ int run_flow_2d(const Scene& scene, const FlowRunOptions& options) {
       f.scalars[key + "_out"] = ledger[i].mass_out;
       f.counters[key + "_created"] = ledger[i].created;
       f.counters[key + "_removed"] = ledger[i].removed;
+    }
+    const auto& p_s = openings.radiative_pressures();
+    for (std::size_t s = 0; s < p_s.size(); ++s) {
+      if (openings.is_radiative(static_cast<int>(s))) f.scalars[radiative_key(s)] = p_s[s];
     }
     return f;
   };

@@ -14,8 +14,9 @@ bool is_free(const Particles<2>& p, std::size_t a) { return p.kind[a] == Particl
 
 }  // namespace
 
-OpenBoundaries2D::OpenBoundaries2D(UsawDiscretisation2D& disc, double rho, double dr)
-    : disc_(disc), rho_(rho), dr_(dr) {
+OpenBoundaries2D::OpenBoundaries2D(UsawDiscretisation2D& disc, double rho, const Vec2& gravity,
+                                   double dr)
+    : disc_(disc), rho_(rho), dr_(dr), gravity_(gravity) {
   const auto& mesh = disc_.mesh;
   ledger_of_polyline_.assign(mesh.polyline_name.size(), -1);
   for (std::size_t i = 0; i < mesh.polyline_name.size(); ++i) {
@@ -47,6 +48,14 @@ OpenBoundaries2D::OpenBoundaries2D(UsawDiscretisation2D& disc, double rho, doubl
                        "leaving or entering through it has a vertex to go to");
     }
   }
+  vertex_pressure_.assign(mesh.n_vertices(), 0.0);
+  segment_pressure_.assign(mesh.n_segments(), 0.0);
+  for (std::size_t s = 0; s < mesh.n_segments(); ++s) {
+    if (is_radiative(static_cast<int>(s))) {
+      segment_pressure_[s] = spec_of_segment(static_cast<int>(s)).pressure;  // p_s^0
+    }
+  }
+  evaluate_pressure_conditions();
 }
 
 bool OpenBoundaries2D::is_open_vertex(std::size_t a) const {
@@ -99,7 +108,7 @@ double OpenBoundaries2D::vertex_pressure(std::size_t a) const {
   const int v = p.vertex_id[a];
   const auto& mesh = disc_.mesh;
   if (mesh.vertex_kind[static_cast<std::size_t>(v)] == BoundaryKind::pressure) {
-    return mesh.polyline_opening[static_cast<std::size_t>(mesh.vertex_polyline[static_cast<std::size_t>(v)])].pressure;
+    return vertex_pressure_[static_cast<std::size_t>(v)];  // the opening's condition
   }
   // eq. (20) with the Shepard mean over the free particles
   double sum = 0.0, weight = 0.0;
@@ -113,8 +122,121 @@ double OpenBoundaries2D::vertex_pressure(std::size_t a) const {
 }
 
 double OpenBoundaries2D::segment_pressure(int s) const {
+  return segment_pressure_[static_cast<std::size_t>(s)];
+}
+
+const OpeningSpec& OpenBoundaries2D::spec_of_segment(int s) const {
   const auto& mesh = disc_.mesh;
-  return mesh.polyline_opening[static_cast<std::size_t>(mesh.segment_polyline[static_cast<std::size_t>(s)])].pressure;
+  return mesh.polyline_opening[static_cast<std::size_t>(
+      mesh.segment_polyline[static_cast<std::size_t>(s)])];
+}
+
+bool OpenBoundaries2D::is_radiative(int s) const {
+  return disc_.mesh.segment_kind[static_cast<std::size_t>(s)] == BoundaryKind::pressure &&
+         spec_of_segment(s).condition == OpeningSpec::PressureCondition::radiative;
+}
+
+double OpenBoundaries2D::hydrostatic_pressure(const Vec2& x, double level) const {
+  // rho |g| (level - x . (-g/|g|)) = rho (|g| level + g . x); no division, so g = 0 gives p = 0.
+  return std::max(0.0, rho_ * (gravity_.norm() * level + gravity_.dot(x)));
+}
+
+void OpenBoundaries2D::evaluate_pressure_conditions() {
+  using Condition = OpeningSpec::PressureCondition;
+  const auto& mesh = disc_.mesh;
+  for (std::size_t v = 0; v < mesh.n_vertices(); ++v) {
+    if (mesh.vertex_kind[v] != BoundaryKind::pressure) continue;
+    const auto& spec = mesh.polyline_opening[static_cast<std::size_t>(mesh.vertex_polyline[v])];
+    double& p_v = vertex_pressure_[v];
+    switch (spec.condition) {
+      case Condition::constant:
+        p_v = spec.pressure;
+        break;
+      case Condition::hydrostatic:
+        p_v = hydrostatic_pressure(mesh.vertex[v], spec.level);
+        break;
+      case Condition::bernoulli:
+        p_v = -0.5 * rho_ *
+              vertex_velocity(static_cast<std::size_t>(disc_.particle_of_vertex[v])).squaredNorm();
+        break;
+      case Condition::radiative: {
+        // eq. (24), second line: both segments of an open vertex belong to its opening
+        const auto [s_in, s_out] = mesh.vertex_segments[v];
+        p_v = 0.5 * (segment_pressure_[static_cast<std::size_t>(s_in)] +
+                     segment_pressure_[static_cast<std::size_t>(s_out)]);
+        break;
+      }
+    }
+  }
+  for (std::size_t s = 0; s < mesh.n_segments(); ++s) {
+    if (mesh.segment_kind[s] != BoundaryKind::pressure) continue;
+    const auto& spec = spec_of_segment(static_cast<int>(s));
+    switch (spec.condition) {
+      case Condition::constant:
+        segment_pressure_[s] = spec.pressure;
+        break;
+      case Condition::hydrostatic:
+        // the prescribed field where the segment term of eq. (28) acts (the mean of the vertices
+        // except on the segment the level cuts, and at a wall vertex, whose p is the PPE's)
+        segment_pressure_[s] = hydrostatic_pressure(mesh.segment_midpoint(s), spec.level);
+        break;
+      case Condition::bernoulli: {
+        // The mean of its open vertices' p_v: a wall vertex at the end of the opening has no
+        // Bernoulli value (u = 0 there), as it has no share of the flux in exchange_mass.
+        double sum = 0.0;
+        int n_open = 0;
+        for (const int v : mesh.segment_vertices[s]) {
+          if (mesh.vertex_kind[static_cast<std::size_t>(v)] == BoundaryKind::wall) continue;
+          sum += vertex_pressure_[static_cast<std::size_t>(v)];
+          ++n_open;
+        }
+        segment_pressure_[s] = n_open > 0 ? sum / n_open : 0.0;
+        break;
+      }
+      case Condition::radiative:
+        break;  // the state, advanced by advance_orlanski
+    }
+  }
+}
+
+// Eq. (24), first line, with the sign of the outgoing-wave condition (see the header):
+//   p_s^{n+1} = p_s^n + (C dt / alpha_s) sum_{b in F} V_b (p_b^n - p_s^n) / dr_sb w_sb,
+// alpha_s = sum_{b in F} V_b w_sb about the segment midpoint r_s, dr_sb = max((r_b - r_s) . n_s,
+// dr) (the floor of eq. 21). A segment without fluid in its support keeps its p_s.
+void OpenBoundaries2D::advance_orlanski(double dt) {
+  const auto& p = disc_.particles;
+  const auto& mesh = disc_.mesh;
+  std::vector<double> alpha(mesh.n_segments(), 0.0), sum(mesh.n_segments(), 0.0);
+  for (std::size_t b = 0; b < p.size(); ++b) {
+    if (!is_free(p, b)) continue;
+    // segment_pairs holds the segments within the support of b, a superset of the midpoints
+    for (const int s : disc_.segment_pairs.of(b)) {
+      if (!is_radiative(s)) continue;
+      const Vec2 r = disc_.periodicity.min_image(
+          p.position[b] - mesh.segment_midpoint(static_cast<std::size_t>(s)));
+      const double vw = p.volume[b] * disc_.kernel.w(r.norm());
+      const double dr_sb = std::max(r.dot(mesh.segment_normal[static_cast<std::size_t>(s)]), dr_);
+      alpha[static_cast<std::size_t>(s)] += vw;
+      sum[static_cast<std::size_t>(s)] +=
+          vw * (p.pressure[b] - segment_pressure_[static_cast<std::size_t>(s)]) / dr_sb;
+    }
+  }
+  for (std::size_t s = 0; s < mesh.n_segments(); ++s) {
+    if (!is_radiative(static_cast<int>(s)) || !(alpha[s] > 0.0)) continue;
+    segment_pressure_[s] += spec_of_segment(static_cast<int>(s)).celerity * dt * sum[s] / alpha[s];
+  }
+}
+
+void OpenBoundaries2D::update_pressure_conditions(double dt) {
+  advance_orlanski(dt);
+  evaluate_pressure_conditions();
+}
+
+void OpenBoundaries2D::restore_radiative_pressures(const std::vector<double>& p_s) {
+  for (std::size_t s = 0; s < segment_pressure_.size(); ++s) {
+    if (is_radiative(static_cast<int>(s))) segment_pressure_[s] = p_s.at(s);
+  }
+  evaluate_pressure_conditions();
 }
 
 void OpenBoundaries2D::impose_vertex_velocities() {

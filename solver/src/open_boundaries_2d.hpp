@@ -4,13 +4,21 @@
 // (eq. 18). The fields they impose:
 //   velocity openings (eqs 19-22): u_v prescribed, (dp/dn)_s = 0, p_v the Shepard mean of the free
 //     particles' pressure;
-//   pressure openings (eqs 25-26): p_v prescribed, (du/dn)_s = 0 with u_v the Shepard mean of the free
-//     particles' velocity, (dp/dn)_s = (p_a - p_s) / dr_as in the PPE.
+//   pressure openings (eqs 25-26): p_v prescribed, (du/dn)_s = 0 with u_v the Shepard mean of the
+//     free particles' velocity, (dp/dn)_s = (p_a - p_s) / dr_as in the PPE. p_v and p_s follow the
+//     opening's condition (section 5.4, OpeningSpec): constant; hydrostatic, evaluated at the
+//     vertex and at the segment midpoint; Bernoulli p_v = -rho |u_v|^2 / 2 (section 7.1), p_s the
+//     mean of the segment's open vertices; Orlanski (eqs 23-24), p_s a state advanced once per step
+//     and p_v the mean of its two segments.
+// Eq. (24) as printed, p_s - (C dt / alpha_s) sum V_b (p_b - p_s) / dr_sb w_sb, moves p_s away from
+// the fluid's pressure: with the inward n_s of the paper the sum is +dp/dn, and eq. (23) radiates
+// outgoing waves only with the outward normal, dp/dt = C dp/dn_in. The update here has that sign,
+// a relaxation of p_s towards the nearby p_b (stable, without overshoot, while C dt / dr <= 1).
 // A vertex shared by a wall and an opening is a wall vertex (boundary_mesh_2d.hpp): no-slip, fixed
 // volume; the mass of a particle leaving through a segment next to it goes to the segment's other,
-// open, vertex. Eq. (22) as printed normalises the Shepard mean over all of P while its numerator runs
-// over the free particles only, which would lower p_v by the vertices' share of the kernel (about a
-// third at a flat opening); both sums run over the free particles here.
+// open, vertex. Eq. (22) as printed normalises the Shepard mean over all of P while its numerator
+// runs over the free particles only, which would lower p_v by the vertices' share of the kernel
+// (about a third at a flat opening); both sums run over the free particles here.
 #pragma once
 
 #include <string>
@@ -31,7 +39,7 @@ struct OpeningLedger {
 
 class OpenBoundaries2D {
  public:
-  OpenBoundaries2D(UsawDiscretisation2D& disc, double rho, double dr);
+  OpenBoundaries2D(UsawDiscretisation2D& disc, double rho, const Vec2& gravity, double dr);
 
   bool any() const { return !ledger_.empty(); }
   // The time the imposed values are taken at (time tables): t^{n+1} for the step to n+1.
@@ -45,6 +53,17 @@ class OpenBoundaries2D {
   double vertex_pressure(std::size_t a) const;
   // Segment s's prescribed pressure (pressure openings).
   double segment_pressure(int s) const;
+
+  // Evaluates the pressure conditions for the step from n to n+1 from the state at n (particle
+  // pressures p^n, velocities u^n, neighbour lists): the Orlanski p_s advanced by dt (eq. 24, sign
+  // as above), the Bernoulli p_v from the Shepard velocity. Call once per step, before the PPE.
+  void update_pressure_conditions(double dt);
+
+  // The Orlanski state p_s^n: per segment, meaningful where is_radiative(s). A checkpoint stores
+  // it; restoring it re-evaluates the vertex pressures.
+  bool is_radiative(int s) const;
+  const std::vector<double>& radiative_pressures() const { return segment_pressure_; }
+  void restore_radiative_pressures(const std::vector<double>& p_s);
 
   // Sets the velocity of every open vertex particle (the correction step's Dirichlet values).
   void impose_vertex_velocities();
@@ -64,13 +83,23 @@ class OpenBoundaries2D {
   double normal_speed(int v) const;  // the prescribed inward normal speed at mesh vertex v
   Vec2 vertex_normal(int v) const;    // mean inward normal of v's two segments
   int opening_of(int s) const;        // ledger index of segment s's opening, -1 for a wall
+  const OpeningSpec& spec_of_segment(int s) const;
+  // max(0, rho |g| (level - z)) at x, z = x . (-g / |g|) the elevation along -g.
+  double hydrostatic_pressure(const Vec2& x, double level) const;
+  void advance_orlanski(double dt);  // eq. (24), first line
+  // p_v of every pressure vertex, then p_s of the segments that follow their vertices (Bernoulli).
+  void evaluate_pressure_conditions();
 
   UsawDiscretisation2D& disc_;
   double rho_, dr_;
+  Vec2 gravity_;
   double time_ = 0.0;
   std::vector<OpeningLedger> ledger_;
   std::vector<int> ledger_of_polyline_;
   std::vector<double> parabolic_scale_;  // per polyline
+  // Pressure openings: p_v per mesh vertex and p_s per segment (the Orlanski state on radiative
+  // segments), as the PPE takes them.
+  std::vector<double> vertex_pressure_, segment_pressure_;
 };
 
 }  // namespace sluice

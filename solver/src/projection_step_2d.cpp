@@ -25,7 +25,7 @@ bool is_free(const Particles<2>& p, std::size_t a) { return p.kind[a] == Particl
 
 ProjectionStep2D::ProjectionStep2D(UsawDiscretisation2D& disc, const FlowSpec& flow, double dr)
     : disc_(disc), flow_(flow), dr_(dr), linear_solver_(make_linear_solver(flow.pressure.solver)),
-      open_(disc, flow.fluid.rho, dr) {}
+      open_(disc, flow.fluid.rho, flow.fluid.gravity, dr) {}
 
 double ProjectionStep2D::allowed_dt() const {
   const auto& p = disc_.particles;
@@ -484,6 +484,8 @@ StepReport ProjectionStep2D::advance(double dt, std::int64_t step, double time) 
   if (renormalised) invert_gradient_moments();
   predict_velocity(dt);
   report.n_free_surface = detect_free_surface();
+  // The pressure openings' values for the PPE, from p^n and u^n (eq. 24; section 7.1).
+  if (open_.any()) open_.update_pressure_conditions(dt);
   report.seconds.operators += seconds_since(t0);
   report.ppe = solve_pressure(dt, report.seconds);
   if (!report.ppe.converged) {

@@ -5,6 +5,7 @@
 //   2. viscous prediction  v~ = v + dt (L{nu, u} + g), no-slip walls through the vertex values
 //      and the wall shear (du/dn)_as = (u_a - u_s) / dr_as (eqs 20, 21);
 //   3. free surface: particles whose position divergence D{r} falls below a threshold get p = 0;
+//   3b. openings: the pressure conditions of the step (Orlanski, Bernoulli; open_boundaries_2d.hpp);
 //   4. pressure Poisson equation L{p} = rho/dt D{v~} (eqs 27, 28) with the wall Neumann condition
 //      (dp/dn)_s = rho/dt (v~_s - v_wall) . n_s (eq. 14), solved by Bi-CGSTAB or UMFPACK; the
 //      Laplacian optionally made exact for linear fields (PressureOptions::consistent_laplacian);

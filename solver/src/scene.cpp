@@ -157,6 +157,11 @@ class TableReader {
     return node->as_array();
   }
 
+  // Rejects a key that another variant of the table would read (finish() would call it unknown).
+  void forbid(const std::string& key, const std::string& why) const {
+    if (const toml::node* node = table_.get(key)) fail(key, "= " + value_text(*node) + " " + why);
+  }
+
   // Rejects keys nobody asked for.
   void finish() const {
     for (auto&& [key, node] : table_) {
@@ -171,6 +176,14 @@ class TableReader {
   }
 
  private:
+  // Numbers as everywhere in messages (0.3, not toml++'s 0.29999999999999999).
+  static std::string value_text(const toml::node& node) {
+    if (auto v = node.value_exact<double>()) return format_number(*v);
+    std::ostringstream out;
+    node.visit([&](auto&& v) { out << v; });
+    return out.str();
+  }
+
   static std::string describe(const toml::node& node) {
     std::ostringstream out;
     out << node.type() << " ";
@@ -212,6 +225,49 @@ std::vector<Vec2> box_polygon(const Vec2& lo, const Vec2& hi) {
   return {lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}};  // counter-clockwise
 }
 
+// The keys of a pressure opening: condition, and the value that condition needs. A key of another
+// condition is an error naming it and its value, not silently ignored.
+void read_pressure_condition(TableReader& r, OpeningSpec& opening) {
+  using Condition = OpeningSpec::PressureCondition;
+  const std::string condition = r.string("condition", "constant");
+  const auto finite = [&](const std::string& key, std::optional<double> fallback) {
+    const double x = r.number(key, fallback);
+    if (!std::isfinite(x)) r.fail(key, "= " + format_number(x) + " must be finite");
+    return x;
+  };
+  const auto needs = [&](const std::string& key, const std::string& what) {
+    if (!r.has(key)) r.fail(key, "is missing: condition = \"" + condition + "\" needs " + what);
+  };
+  if (condition == "constant") {
+    opening.condition = Condition::constant;
+    opening.pressure = finite("pressure", 0.0);
+  } else if (condition == "hydrostatic") {
+    opening.condition = Condition::hydrostatic;
+    needs("level", "the free-surface elevation along -g, m");
+    opening.level = finite("level", std::nullopt);
+  } else if (condition == "bernoulli") {
+    opening.condition = Condition::bernoulli;
+  } else if (condition == "radiative") {
+    opening.condition = Condition::radiative;
+    needs("celerity", "the celerity C of eq. (23), m/s");
+    opening.celerity = r.positive("celerity");
+    opening.pressure = finite("pressure", 0.0);  // p_s at t = 0
+  } else {
+    r.fail("condition", "= \"" + condition +
+                            "\" is not a pressure condition (known: constant, hydrostatic, "
+                            "bernoulli, radiative)");
+  }
+  const auto only_for = [&](const std::string& key, const std::string& owners) {
+    r.forbid(key,
+             "is a key of condition = " + owners + ", not of condition = \"" + condition + "\"");
+  };
+  if (condition == "hydrostatic" || condition == "bernoulli") {
+    only_for("pressure", "\"constant\" or \"radiative\"");
+  }
+  if (condition != "hydrostatic") only_for("level", "\"hydrostatic\"");
+  if (condition != "radiative") only_for("celerity", "\"radiative\"");
+}
+
 PolylineSpec read_boundary(toml::table& t, const std::string& path, const std::string& file) {
   TableReader r(t, path, file);
   PolylineSpec line;
@@ -247,10 +303,9 @@ PolylineSpec read_boundary(toml::table& t, const std::string& path, const std::s
     }
     if (!std::isfinite(line.opening.speed)) r.fail("speed", "must be finite");
   } else if (kind == "pressure") {
-    // eqs (25)-(26): a constant pressure on the opening.
+    // eqs (25)-(26) with the condition of section 5.4 (see OpeningSpec).
     line.kind = BoundaryKind::pressure;
-    line.opening.pressure = r.number("pressure", 0.0);
-    if (!std::isfinite(line.opening.pressure)) r.fail("pressure", "must be finite");
+    read_pressure_condition(r, line.opening);
   } else {
     r.fail("kind", "= \"" + kind + "\" is not a boundary kind (known: wall, velocity, pressure)");
   }

@@ -204,6 +204,30 @@ TEST(FlowRun2D, ResumedRunWithOpeningsReproducesTheUninterruptedOne) {
   expect_restart_reproduces(kOpenChannel, "open");
 }
 
+// The open channel with an Orlanski outlet (eqs 23-24) starting from p_s = 0: its segment pressures
+// are state that the checkpoint carries.
+std::string with_radiative_outlet(std::string scene) {
+  const std::string outlet = "kind = \"pressure\"\n";
+  const auto at = scene.find(outlet);
+  scene.insert(at + outlet.size(), "condition = \"radiative\"\ncelerity = 1.0\n");
+  return scene;
+}
+
+TEST(FlowRun2D, ResumedRunWithARadiativeOutletReproducesTheUninterruptedOne) {
+  expect_restart_reproduces(with_radiative_outlet(kOpenChannel), "radiative");
+  // The state moved away from p_s^0 = 0 (else restoring it would prove nothing): the inflow
+  // raises the channel's pressure and the outlet relaxes towards it.
+  const auto c = read_checkpoint(std::filesystem::temp_directory_path() /
+                                 "sluice_test_radiative_whole" / "checkpoint.h5");
+  int n_state = 0;
+  for (const auto& [name, value] : c.scalars) {
+    if (!name.starts_with("radiative_pressure_")) continue;
+    ++n_state;
+    EXPECT_NE(value, 0.0) << name;
+  }
+  EXPECT_EQ(n_state, 10);  // one per outlet segment: 1 m at dr = 0.1
+}
+
 TEST(FlowRun2D, DivergingRunStopsWithItsCauseAndKeepsItsOutput) {
   const auto dir = fresh_dir("diverge");
   // A time step 40 times the viscous limit: the explicit viscous prediction blows up.

@@ -90,5 +90,95 @@ TEST(Scene, NamesTheKeyOfBadInput) {
   EXPECT_NE(malformed.find("malformed TOML"), std::string::npos) << malformed;
 }
 
+// A pressure opening's condition (section 5.4): constant by default, so older scenes read the same.
+TEST(Scene, ReadsPressureConditions) {
+  using Condition = OpeningSpec::PressureCondition;
+  const auto constant =
+      parse_scene(kScene, "case.toml", {"boundary.0.kind=pressure", "boundary.0.pressure=12.5"});
+  EXPECT_EQ(constant.boundaries[0].opening.condition, Condition::constant);
+  EXPECT_DOUBLE_EQ(constant.boundaries[0].opening.pressure, 12.5);
+  EXPECT_NE(constant.resolved_toml.find("condition = 'constant'"), std::string::npos)
+      << constant.resolved_toml;
+
+  const auto hydrostatic = parse_scene(
+      kScene, "case.toml",
+      {"boundary.0.kind=pressure", "boundary.0.condition=hydrostatic", "boundary.0.level=0.4"});
+  EXPECT_EQ(hydrostatic.boundaries[0].opening.condition, Condition::hydrostatic);
+  EXPECT_DOUBLE_EQ(hydrostatic.boundaries[0].opening.level, 0.4);
+
+  const auto bernoulli = parse_scene(
+      kScene, "case.toml", {"boundary.0.kind=pressure", "boundary.0.condition=bernoulli"});
+  EXPECT_EQ(bernoulli.boundaries[0].opening.condition, Condition::bernoulli);
+
+  const auto radiative = parse_scene(
+      kScene, "case.toml",
+      {"boundary.0.kind=pressure", "boundary.0.condition=radiative", "boundary.0.celerity=2.5"});
+  EXPECT_EQ(radiative.boundaries[0].opening.condition, Condition::radiative);
+  EXPECT_DOUBLE_EQ(radiative.boundaries[0].opening.celerity, 2.5);
+  EXPECT_DOUBLE_EQ(radiative.boundaries[0].opening.pressure, 0.0);  // p_s^0, recorded
+  const auto started = parse_scene(kScene, "case.toml",
+                                   {"boundary.0.kind=pressure", "boundary.0.condition=radiative",
+                                    "boundary.0.celerity=2", "boundary.0.pressure=-3"});
+  EXPECT_DOUBLE_EQ(started.boundaries[0].opening.pressure, -3.0);
+  for (const auto* s : {&constant, &hydrostatic, &bernoulli, &radiative}) {
+    EXPECT_EQ(parse_scene(s->resolved_toml, "resolved.toml").resolved_toml, s->resolved_toml);
+  }
+}
+
+TEST(Scene, NamesTheKeyAndValueOfABadPressureCondition) {
+  const auto error = [](const std::vector<std::string>& keys) {
+    std::vector<std::string> overrides = {"boundary.0.kind=pressure"};
+    overrides.insert(overrides.end(), keys.begin(), keys.end());
+    return error_of(kScene, overrides);
+  };
+  const auto expect_names = [](const std::string& message, const std::string& what) {
+    EXPECT_NE(message.find("case.toml: "), std::string::npos) << message;
+    EXPECT_NE(message.find(what), std::string::npos) << message;
+  };
+  expect_names(error({"boundary.0.condition=weir"}),
+               "'boundary.0.condition' = \"weir\" is not a pressure condition");
+  expect_names(error({"boundary.0.condition=3"}), "'boundary.0.condition' must be a string");
+  expect_names(error({"boundary.0.condition=hydrostatic"}), "'boundary.0.level' is missing");
+  expect_names(error({"boundary.0.condition=hydrostatic", "boundary.0.level=nan"}),
+               "'boundary.0.level' = nan must be finite");
+  expect_names(error({"boundary.0.condition=radiative"}), "'boundary.0.celerity' is missing");
+  expect_names(error({"boundary.0.condition=radiative", "boundary.0.celerity=0"}),
+               "'boundary.0.celerity' = 0 must be a positive number");
+  expect_names(error({"boundary.0.condition=radiative", "boundary.0.celerity=-1.5"}),
+               "'boundary.0.celerity' = -1.5 must be a positive number");
+  expect_names(error({"boundary.0.condition=radiative", "boundary.0.celerity=inf"}),
+               "'boundary.0.celerity' = inf must be a positive number");
+  expect_names(error({"boundary.0.condition=radiative", "boundary.0.celerity=nan"}),
+               "'boundary.0.celerity' = nan must be a positive number");
+  expect_names(
+      error({"boundary.0.condition=radiative", "boundary.0.celerity=1", "boundary.0.pressure=inf"}),
+      "'boundary.0.pressure' = inf must be finite");
+  // A key of another condition: named with its value and the condition it belongs to.
+  expect_names(error({"boundary.0.celerity=2"}),
+               "'boundary.0.celerity' = 2 is a key of condition = \"radiative\", not of condition "
+               "= \"constant\"");
+  expect_names(error({"boundary.0.level=0.3"}),
+               "'boundary.0.level' = 0.3 is a key of condition = \"hydrostatic\"");
+  expect_names(
+      error({"boundary.0.condition=hydrostatic", "boundary.0.level=1", "boundary.0.pressure=5"}),
+      "'boundary.0.pressure' = 5 is a key of condition");
+  expect_names(
+      error({"boundary.0.condition=hydrostatic", "boundary.0.level=1", "boundary.0.celerity=5"}),
+      "'boundary.0.celerity' = 5 is a key of condition = \"radiative\"");
+  expect_names(error({"boundary.0.condition=bernoulli", "boundary.0.pressure=0"}),
+               "'boundary.0.pressure' = 0 is a key of condition");
+  expect_names(error({"boundary.0.condition=bernoulli", "boundary.0.level=0"}),
+               "'boundary.0.level' = 0 is a key of condition");
+  expect_names(
+      error({"boundary.0.condition=radiative", "boundary.0.celerity=1", "boundary.0.level=0"}),
+      "'boundary.0.level' = 0 is a key of condition");
+  // condition belongs to pressure openings only: finish() rejects it elsewhere.
+  expect_names(error_of(kScene, {"boundary.0.condition=constant"}),
+               "unknown key 'boundary.0.condition'");
+  expect_names(
+      error_of(kScene, {"boundary.0.kind=velocity", "boundary.0.speed=1", "boundary.0.celerity=1"}),
+      "unknown key 'boundary.0.celerity'");
+}
+
 }  // namespace
 }  // namespace sluice

@@ -1,0 +1,235 @@
+// Pressure conditions of openings (seed paper section 5.4, eqs 23-26; section 7.1): hydrostatic
+// and Bernoulli values at the vertices and segments, and one Orlanski step against its closed form.
+// The references are computed here by brute force over all free particles, not through the
+// neighbour lists the solver uses.
+#include "open_boundaries_2d.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "lattice_fill_2d.hpp"
+#include "scene.hpp"
+
+namespace sluice {
+namespace {
+
+// The unit square: walls on three sides, the right side x = 1 a pressure opening whose condition
+// the overrides set. 10 x 10 free particles, 10 opening segments.
+const std::string kBox = R"(
+[numerics]
+dr = 0.1
+[[boundary]]
+name = "walls"
+points = [[1.0, 1.0], [0.0, 1.0], [0.0, 0.0], [1.0, 0.0]]
+[[boundary]]
+name = "outlet"
+kind = "pressure"
+points = [[1.0, 0.0], [1.0, 1.0]]
+[[fluid]]
+name = "water"
+box = { min = [0.0, 0.0], max = [1.0, 1.0] }
+)";
+
+constexpr double kRho = 1000.0;
+
+UsawDiscretisation2D discretise(const std::vector<std::string>& overrides) {
+  const Scene scene = parse_scene(kBox, "box.toml", overrides);
+  const double dr = scene.numerics.dr;
+  auto mesh = build_boundary_mesh_2d(scene.boundaries, dr, scene.source);
+  const auto fluid = fill_fluid_2d(scene.fluids, mesh, dr, scene.lattice, scene.source);
+  return make_usaw_discretisation_2d(std::move(mesh), fluid, dr, scene.numerics.h(), scene.source);
+}
+
+bool is_free(const UsawDiscretisation2D& d, std::size_t b) {
+  return d.particles.kind[b] == ParticleKind::free;
+}
+
+std::vector<int> outlet_segments(const UsawDiscretisation2D& d) {
+  std::vector<int> out;
+  for (std::size_t s = 0; s < d.mesh.n_segments(); ++s) {
+    if (d.mesh.segment_kind[s] == BoundaryKind::pressure) out.push_back(static_cast<int>(s));
+  }
+  return out;
+}
+
+TEST(OpenBoundaries2D, HydrostaticOpeningPrescribesRhoGTimesTheDepth) {
+  // Vertical gravity: p = rho g (level - y), 0 above the level; then an inclined g, where the depth
+  // is measured along -g.
+  for (const Vec2& g : {Vec2(0.0, -9.81), Vec2(3.0, -9.0)}) {
+    auto d = discretise({"boundary.1.condition=\"hydrostatic\"", "boundary.1.level=0.45"});
+    const OpenBoundaries2D open(d, kRho, g, 0.1);
+    const Vec2 up = -g / g.norm();
+    const auto expected = [&](const Vec2& x) {
+      return std::max(0.0, kRho * g.norm() * (0.45 - x.dot(up)));
+    };
+    // Both forms are a few operations on numbers of size rho |g| = 1e4: round-off, 1e-12 of it.
+    const double tolerance = 1e-12 * kRho * g.norm();
+    int n_open = 0, n_dry = 0;  // both gravities leave vertices below and above the level
+    for (std::size_t a = 0; a < d.particles.size(); ++a) {
+      if (!open.is_open_vertex(a)) continue;
+      ++n_open;
+      EXPECT_NEAR(open.vertex_pressure(a), expected(d.particles.position[a]), tolerance)
+          << "at y = " << d.particles.position[a].y();
+      if (expected(d.particles.position[a]) == 0.0) {
+        EXPECT_EQ(open.vertex_pressure(a), 0.0);  // clipped above the level, not negative
+        ++n_dry;
+      }
+    }
+    EXPECT_EQ(n_open, 9);  // the opening's end vertices are wall vertices
+    EXPECT_GT(n_dry, 0);
+    EXPECT_LT(n_dry, n_open);
+    for (const int s : outlet_segments(d)) {
+      EXPECT_NEAR(open.segment_pressure(s),
+                  expected(d.mesh.segment_midpoint(static_cast<std::size_t>(s))), tolerance);
+    }
+  }
+}
+
+// The Shepard mean of eq. (26) over the free particles, by brute force.
+Vec2 shepard_velocity(const UsawDiscretisation2D& d, const Vec2& x) {
+  Vec2 sum = Vec2::Zero();
+  double weight = 0.0;
+  for (std::size_t b = 0; b < d.particles.size(); ++b) {
+    if (!is_free(d, b)) continue;
+    const double w = d.particles.volume[b] * d.kernel.w((x - d.particles.position[b]).norm());
+    sum += w * d.particles.velocity[b];
+    weight += w;
+  }
+  return sum / weight;
+}
+
+TEST(OpenBoundaries2D, BernoulliOpeningPrescribesMinusHalfRhoVSquaredOfTheShepardVelocity) {
+  auto d = discretise({"boundary.1.condition=\"bernoulli\""});
+  OpenBoundaries2D open(d, kRho, Vec2::Zero(), 0.1);
+  // A uniform flow: the Shepard mean is the flow itself, p_v = -rho |U|^2 / 2 = -365 Pa; then a
+  // sheared one, u = (0.5 + y, 0.2 y), against the brute-force Shepard mean.
+  const Vec2 U(0.8, -0.3);
+  const auto set_velocity = [&](auto&& u) {
+    for (std::size_t b = 0; b < d.particles.size(); ++b) {
+      if (is_free(d, b)) d.particles.velocity[b] = u(d.particles.position[b]);
+    }
+    open.update_pressure_conditions(1e-3);
+  };
+  set_velocity([&](const Vec2&) { return U; });
+  // A weighted mean of equal values: round-off of a few ulps of |U|^2, 1e-13 relative.
+  const double uniform = -0.5 * kRho * U.squaredNorm();
+  for (std::size_t a = 0; a < d.particles.size(); ++a) {
+    if (!open.is_open_vertex(a)) continue;
+    EXPECT_NEAR(open.vertex_pressure(a), uniform, 1e-13 * std::abs(uniform));
+  }
+  set_velocity([](const Vec2& x) { return Vec2(0.5 + x.y(), 0.2 * x.y()); });
+  std::vector<double> p_v(d.mesh.n_vertices(), 0.0);
+  for (std::size_t a = 0; a < d.particles.size(); ++a) {
+    if (!open.is_open_vertex(a)) continue;
+    const int v = d.particles.vertex_id[a];
+    p_v[static_cast<std::size_t>(v)] =
+        -0.5 * kRho * shepard_velocity(d, d.particles.position[a]).squaredNorm();
+    // The same sums in another order: round-off, 1e-12 relative.
+    EXPECT_NEAR(open.vertex_pressure(a), p_v[static_cast<std::size_t>(v)],
+                1e-12 * std::abs(p_v[static_cast<std::size_t>(v)]));
+  }
+  // p_s: the mean of the segment's open vertices (the end segments have one wall vertex).
+  for (const int s : outlet_segments(d)) {
+    double sum = 0.0;
+    int n = 0;
+    for (const int v : d.mesh.segment_vertices[static_cast<std::size_t>(s)]) {
+      if (d.mesh.vertex_kind[static_cast<std::size_t>(v)] == BoundaryKind::wall) continue;
+      sum += p_v[static_cast<std::size_t>(v)];
+      ++n;
+    }
+    ASSERT_GT(n, 0);
+    EXPECT_NEAR(open.segment_pressure(s), sum / n, 1e-12 * std::abs(sum / n));
+  }
+}
+
+// lambda_s = C dt sum_b V_b w_sb / dr_sb / alpha_s: one Orlanski step against a uniform p_b = P
+// moves p_s by lambda_s (P - p_s).
+std::vector<double> orlanski_factor(const UsawDiscretisation2D& d, double C, double dt, double dr) {
+  std::vector<double> lambda(d.mesh.n_segments(), 0.0);
+  for (const int s : outlet_segments(d)) {
+    const Vec2 r_s = d.mesh.segment_midpoint(static_cast<std::size_t>(s));
+    double alpha = 0.0, weighted = 0.0;
+    for (std::size_t b = 0; b < d.particles.size(); ++b) {
+      if (!is_free(d, b)) continue;
+      const Vec2 r = d.particles.position[b] - r_s;
+      const double vw = d.particles.volume[b] * d.kernel.w(r.norm());
+      alpha += vw;
+      weighted += vw / std::max(r.dot(d.mesh.segment_normal[static_cast<std::size_t>(s)]), dr);
+    }
+    lambda[static_cast<std::size_t>(s)] = C * dt * weighted / alpha;
+  }
+  return lambda;
+}
+
+TEST(OpenBoundaries2D, OrlanskiPressureRelaxesTowardsAUniformFluidPressure) {
+  const double C = 2.0, dt = 0.01, dr = 0.1, p0 = 100.0, P = 1000.0;
+  auto d = discretise(
+      {"boundary.1.condition=\"radiative\"", "boundary.1.celerity=2.0", "boundary.1.pressure=100"});
+  OpenBoundaries2D open(d, kRho, Vec2::Zero(), dr);
+  const auto segments = outlet_segments(d);
+  for (const int s : segments) {
+    ASSERT_TRUE(open.is_radiative(s));
+    EXPECT_EQ(open.segment_pressure(s), p0);  // p_s^0 from the scene's pressure
+  }
+  // p_b = p_s: nothing moves, exactly (every term of the sum is 0).
+  for (std::size_t b = 0; b < d.particles.size(); ++b)
+    d.particles.pressure[b] = is_free(d, b) ? p0 : 0.0;
+  open.update_pressure_conditions(dt);
+  for (const int s : segments) EXPECT_EQ(open.segment_pressure(s), p0);
+
+  // p_b = P: P - p_s^n = (1 - lambda_s)^n (P - p0), lambda_s in (0, C dt / dr] = (0, 0.2].
+  for (std::size_t b = 0; b < d.particles.size(); ++b)
+    d.particles.pressure[b] = is_free(d, b) ? P : 0.0;
+  const auto lambda = orlanski_factor(d, C, dt, dr);
+  const int n_steps = 5;
+  for (int n = 1; n <= n_steps; ++n) {
+    open.update_pressure_conditions(dt);
+    for (const int s : segments) {
+      const double l = lambda[static_cast<std::size_t>(s)];
+      ASSERT_GT(l, 0.0);
+      ASSERT_LE(l, C * dt / dr * (1 + 1e-12));  // dr_sb >= dr
+      const double expected = P - std::pow(1.0 - l, n) * (P - p0);
+      // A few roundings per step on numbers of size P: 1e-12 of P after five steps.
+      EXPECT_NEAR(open.segment_pressure(s), expected, 1e-12 * P)
+          << "segment " << s << ", step " << n;
+      EXPECT_GT(open.segment_pressure(s), p0);  // towards P, never past it while lambda <= 1
+      EXPECT_LT(open.segment_pressure(s), P);
+    }
+  }
+  // p_v: the mean of its two segments (eq. 24, second line).
+  for (std::size_t a = 0; a < d.particles.size(); ++a) {
+    if (!open.is_open_vertex(a)) continue;
+    const auto [s_in, s_out] =
+        d.mesh.vertex_segments[static_cast<std::size_t>(d.particles.vertex_id[a])];
+    EXPECT_EQ(open.vertex_pressure(a),
+              0.5 * (open.segment_pressure(s_in) + open.segment_pressure(s_out)));
+  }
+  // The state a checkpoint restores: the vertex pressures follow it.
+  std::vector<double> p_s = open.radiative_pressures();
+  for (const int s : segments) p_s[static_cast<std::size_t>(s)] = 7.0;
+  open.restore_radiative_pressures(p_s);
+  for (std::size_t a = 0; a < d.particles.size(); ++a) {
+    if (!open.is_open_vertex(a)) continue;
+    EXPECT_EQ(open.vertex_pressure(a), 7.0);
+  }
+}
+
+TEST(OpenBoundaries2D, ConstantOpeningKeepsItsPressure) {
+  auto d = discretise({"boundary.1.pressure=250.0"});
+  OpenBoundaries2D open(d, kRho, Vec2(0.0, -9.81), 0.1);
+  for (std::size_t b = 0; b < d.particles.size(); ++b) d.particles.pressure[b] = 1000.0;
+  open.update_pressure_conditions(0.01);
+  for (const int s : outlet_segments(d)) {
+    EXPECT_FALSE(open.is_radiative(s));
+    EXPECT_EQ(open.segment_pressure(s), 250.0);
+  }
+  for (std::size_t a = 0; a < d.particles.size(); ++a) {
+    if (!open.is_open_vertex(a)) continue;
+    EXPECT_EQ(open.vertex_pressure(a), 250.0);
+  }
+}
+
+}  // namespace
+}  // namespace sluice

@@ -158,6 +158,8 @@ int run_flow_2d(const Scene& scene, const FlowRunOptions& options) {
                                                                   : flow.time.end_time;
   }
 
+  ProjectionStep2D stepper(disc, flow, dr);
+  if (!options.restart) stepper.empty_dry_open_vertices();
   SnapshotWriter snapshots(out);
   ProbeWriter probes(flow.probes, out, options.restart);
   std::FILE* diag = std::fopen((out / "diagnostics.csv").c_str(), options.restart ? "a" : "w");
@@ -172,7 +174,6 @@ int run_flow_2d(const Scene& scene, const FlowRunOptions& options) {
     clock.next_output = flow.output.interval;
   }
 
-  ProjectionStep2D stepper(disc, flow, dr);
   // The mass ledger of the openings (eqs 15-18): initial mass, cumulative mass in and out, and its
   // closure, fluid mass now - (initial + in - out), which the vertex-mass scheme keeps at round-off.
   auto& openings = stepper.open_boundaries();

@@ -125,6 +125,21 @@ double OpenBoundaries2D::segment_pressure(int s) const {
   return segment_pressure_[static_cast<std::size_t>(s)];
 }
 
+double OpenBoundaries2D::segment_pressure_at(int s, const Vec2& r) const {
+  const auto& mesh = disc_.mesh;
+  const auto& spec = spec_of_segment(s);
+  using Condition = OpeningSpec::PressureCondition;
+  if (spec.condition == Condition::hydrostatic) return hydrostatic_pressure(r, spec.level);
+  if (spec.condition != Condition::bernoulli) return segment_pressure_[static_cast<std::size_t>(s)];
+  const auto [v0, v1] = mesh.segment_vertices[static_cast<std::size_t>(s)];
+  const bool open0 = mesh.vertex_kind[static_cast<std::size_t>(v0)] != BoundaryKind::wall;
+  const bool open1 = mesh.vertex_kind[static_cast<std::size_t>(v1)] != BoundaryKind::wall;
+  if (!(open0 && open1)) return segment_pressure_[static_cast<std::size_t>(s)];  // its open vertex's value
+  const Vec2 p0 = mesh.segment_start(static_cast<std::size_t>(s)), e = mesh.segment_end(static_cast<std::size_t>(s)) - p0;
+  const double t = std::clamp((r - p0).dot(e) / e.squaredNorm(), 0.0, 1.0);
+  return (1.0 - t) * vertex_pressure_[static_cast<std::size_t>(v0)] + t * vertex_pressure_[static_cast<std::size_t>(v1)];
+}
+
 const OpeningSpec& OpenBoundaries2D::spec_of_segment(int s) const {
   const auto& mesh = disc_.mesh;
   return mesh.polyline_opening[static_cast<std::size_t>(
@@ -325,12 +340,15 @@ void OpenBoundaries2D::exchange_mass(double dt) {
     // where the velocity varies across the kernel support (next to a no-slip wall the Shepard
     // mean is the faster fluid further in), and the difference accumulates: in the open channel
     // the vertex beside the outlet's corner reached -3.5 m_ref (a negative volume in every
-    // operator around it) and the run blew up at t = 3.9 s. The vertex mass is therefore kept in
-    // the inlet's band [-m_ref/2, +m_ref/2]: the outflow there follows the particles, the ledger
-    // counts what actually left.
+    // operator around it) and the run blew up at t = 3.9 s. An outflow vertex's mass is therefore
+    // kept in [0, +m_ref/2]: it gives out at most what has come in through it (no debt of
+    // particles still to cross), and what passes m_ref/2 leaves at once; the outflow then follows
+    // the particles and the ledger counts what actually left. A dry vertex takes nothing in.
+    const bool dry = !dry_vertex_.empty() && dry_vertex_[static_cast<std::size_t>(v)];
+    if (dry) flux = std::min(flux, 0.0);
     const double before = p.volume[a] + gained[a];
     double change = dt * flux;
-    if (flux <= 0.0) change = std::clamp(before + change, std::min(before, -0.5 * v_ref), 0.5 * v_ref) - before;
+    if (flux <= 0.0) change = std::clamp(before + change, std::min(before, 0.0), 0.5 * v_ref) - before;
     (change > 0.0 ? entry.mass_in : entry.mass_out) += rho_ * std::abs(change);
     p.volume[a] += change + gained[a];
     if (flux > 0.0 && p.volume[a] > 0.5 * v_ref) {

@@ -53,6 +53,17 @@ class OpenBoundaries2D {
   double vertex_pressure(std::size_t a) const;
   // Segment s's prescribed pressure (pressure openings).
   double segment_pressure(int s) const;
+  // The prescribed pressure at the point r on segment s (pressure openings): the hydrostatic
+  // field at r, linear between the open vertices for Bernoulli, p_s otherwise. The (p_a - p_s) /
+  // dr_as of eq. (28) takes it at the foot of the normal through a: with p_s of the midpoint, a
+  // particle off the midpoint of a vertical hydrostatic opening read the pressure difference along
+  // the opening as a normal gradient (still water next to it reached 0.6 m/s within 0.5 s).
+  double segment_pressure_at(int s, const Vec2& r) const;
+
+  // Open vertices without fluid beside them (mesh vertex indices), set by the projection step
+  // each step with the wetness of the wall's dry vertices: they take in no flux (eq. 15 would
+  // release particles above a free surface) and only give out what mass they still hold.
+  void set_dry(std::vector<char> dry_vertex) { dry_vertex_ = std::move(dry_vertex); }
 
   // Evaluates the pressure conditions for the step from n to n+1 from the state at n (particle
   // pressures p^n, velocities u^n, neighbour lists): the Orlanski p_s advanced by dt (eq. 24, sign
@@ -94,6 +105,7 @@ class OpenBoundaries2D {
   double rho_, dr_;
   Vec2 gravity_;
   double time_ = 0.0;
+  std::vector<char> dry_vertex_;  // per mesh vertex; empty: all wet
   std::vector<OpeningLedger> ledger_;
   std::vector<int> ledger_of_polyline_;
   std::vector<double> parabolic_scale_;  // per polyline

@@ -40,41 +40,64 @@ double ProjectionStep2D::allowed_dt() const {
   return dt;
 }
 
+// Wet, the free particles fill what the vertex particles leave of gamma_a around vertex particle
+// a: c_free / (gamma_a - c_vertex) is 1, with c_vertex from the vertices' wet (lattice) volumes.
+double ProjectionStep2D::wetness(std::size_t a) const {
+  const auto& p = disc_.particles;
+  const auto view = disc_.view();
+  double c_free = 0.0, c_vertex = disc_.mesh.vertex_volume[static_cast<std::size_t>(p.vertex_id[a])] * disc_.kernel.w(0.0);
+  for (const int b : disc_.particle_pairs.of(a)) {
+    const double w = disc_.kernel.w(view.r_ab(a, static_cast<std::size_t>(b)).norm());
+    if (is_free(p, static_cast<std::size_t>(b))) {
+      c_free += p.volume[b] * w;
+    } else {
+      c_vertex += disc_.mesh.vertex_volume[static_cast<std::size_t>(p.vertex_id[b])] * w;
+    }
+  }
+  return c_free / std::max(p.gamma[a] - c_vertex, 1e-12 * p.gamma[a]);
+}
+
 // Stage 1b: dry vertex particles (fluid concentration below the scene's threshold) get V = 0 and
 // the segments between two dry vertices drop out (grad gamma_as = 0) until the next refresh. The
 // wall above a free surface is otherwise part of every operator near it, with p = 0 on its dry
 // vertices where a linear pressure field would be negative, and pushes the corner particles off.
+// A dry open vertex keeps its volume, which is its mass (the ledger's), and is told it is dry.
 void ProjectionStep2D::mark_dry_vertices() {
   const double threshold = flow_.pressure.dry_vertex_concentration;
   if (threshold <= 0.0) return;
   auto& p = disc_.particles;
-  const auto view = disc_.view();
-  for (std::size_t a = 0; a < p.size(); ++a) {
-    if (is_free(p, a) || open_.is_open_vertex(a)) continue;  // open vertices: their volume is their mass
-    // Wet, the free particles fill what the vertex particles leave of gamma_a: c_free = gamma_a - c_vertex.
-    const double wet_volume = disc_.mesh.vertex_volume[static_cast<std::size_t>(p.vertex_id[a])];
-    double c_free = 0.0, c_vertex = wet_volume * disc_.kernel.w(0.0);
-    for (const int b : disc_.particle_pairs.of(a)) {
-      const double w = disc_.kernel.w(view.r_ab(a, static_cast<std::size_t>(b)).norm());
-      if (is_free(p, static_cast<std::size_t>(b))) {
-        c_free += p.volume[b] * w;
-      } else {
-        c_vertex += disc_.mesh.vertex_volume[static_cast<std::size_t>(p.vertex_id[b])] * w;
-      }
-    }
-    const double wetness = c_free / std::max(p.gamma[a] - c_vertex, 1e-12 * p.gamma[a]);
-    p.volume[a] = wetness >= threshold ? wet_volume : 0.0;
-  }
   const auto& mesh = disc_.mesh;
+  std::vector<char> dry(mesh.n_vertices(), 0);
+  for (std::size_t a = 0; a < p.size(); ++a) {
+    if (is_free(p, a)) continue;
+    const auto v = static_cast<std::size_t>(p.vertex_id[a]);
+    dry[v] = wetness(a) < threshold;
+    if (!open_.is_open_vertex(a)) p.volume[a] = dry[v] ? 0.0 : mesh.vertex_volume[v];
+  }
   for (std::size_t a = 0; a < p.size(); ++a) {
     const auto segments = disc_.segment_pairs.of(a);
     for (std::size_t k = 0; k < segments.size(); ++k) {
       const auto [v0, v1] = mesh.segment_vertices[segments[k]];
-      if (p.volume[disc_.particle_of_vertex[v0]] == 0.0 && p.volume[disc_.particle_of_vertex[v1]] == 0.0) {
+      if (dry[static_cast<std::size_t>(v0)] && dry[static_cast<std::size_t>(v1)]) {
         disc_.grad_gamma[disc_.segment_pairs.offset[a] + k] = Vec2::Zero();
       }
     }
   }
+  if (open_.any()) open_.set_dry(std::move(dry));
+}
+
+// At the start an open vertex holds the fluid of its lattice cell only where there is fluid: a
+// vertex above the initial free surface (the cut dam-break's outlet) would otherwise add mass that
+// is not there to the ledger and give it out as outflow.
+void ProjectionStep2D::empty_dry_open_vertices() {
+  const double threshold = flow_.pressure.dry_vertex_concentration;
+  if (threshold <= 0.0) return;
+  auto& p = disc_.particles;
+  std::vector<std::size_t> dry;
+  for (std::size_t a = 0; a < p.size(); ++a) {
+    if (open_.is_open_vertex(a) && wetness(a) < threshold) dry.push_back(a);
+  }
+  for (const auto a : dry) p.volume[a] = 0.0;
 }
 
 std::vector<double> ProjectionStep2D::segment_pressures() const {
@@ -354,10 +377,13 @@ SolveReport ProjectionStep2D::solve_pressure(double dt, StageSeconds& seconds) {
     for (std::size_t j = 0; j < segments.size(); ++j) {
       const int s = segments[j];
       if (mesh.segment_kind[s] != BoundaryKind::pressure) continue;
-      const double dr_as = std::max(disc_.r_a_to_segment_start(a, s).dot(mesh.segment_normal[s]), dr_);
+      const Vec2 r_as = disc_.r_a_to_segment_start(a, s);
+      const double normal_distance = r_as.dot(mesh.segment_normal[s]);
+      const double dr_as = std::max(normal_distance, dr_);
       const double c = 2.0 * disc_.grad_gamma[disc_.segment_pairs.offset[a] + j].norm() / dr_as;
       diagonal += c;
-      opening_rhs += c * open_.segment_pressure(s);
+      const Vec2 foot = mesh.segment_start(s) + r_as - normal_distance * mesh.segment_normal[s];
+      opening_rhs += c * open_.segment_pressure_at(s, foot);
     }
     if (assemble_row) {
       row.emplace_back(static_cast<int>(a), diagonal);

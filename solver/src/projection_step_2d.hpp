@@ -66,11 +66,15 @@ class ProjectionStep2D {
   // it to land on an output time). Throws RunFailure.
   StepReport advance(double dt, std::int64_t step, double time);
 
+  // Empties the open vertices that have no fluid beside them; once, at the start of a fresh run.
+  void empty_dry_open_vertices();
+
   const OpenBoundaries2D& open_boundaries() const { return open_; }
   OpenBoundaries2D& open_boundaries() { return open_; }
 
  private:
   void mark_dry_vertices();
+  double wetness(std::size_t vertex_particle) const;
   std::vector<double> segment_pressures() const;
   Vec2 pressure_gradient(PressureGradient kind, std::span<const double> p_s, std::size_t a) const;
   void invert_gradient_moments();

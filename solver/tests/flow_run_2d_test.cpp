@@ -168,6 +168,97 @@ TEST(FlowRun2D, OpenVertexMassesStayInTheReleaseBand) {
   EXPECT_LE(highest, 0.5 * v_ref * (1 + 1e-12));
 }
 
+// Still water 0.5 deep beside a hydrostatic pressure opening (its right side, level 0.5): the
+// (p_a - p_s) / dr_as term of eq. (28) must take p at the foot of the normal through a. With p_s
+// of the segment's midpoint, a particle off it read the pressure difference along the vertical
+// opening as a normal gradient, and the water reached 0.6 m/s within 0.5 s; with the foot point
+// it stays below 0.06 m/s over 1 s (2.7 % of sqrt(g d), measured). Bound: the hydrostatic tank's
+// 5 % of sqrt(g d) (verification/hydrostatic_tank).
+const std::string kStillWaterBesideAnOpening = R"(
+[numerics]
+dr = 0.05
+[[boundary]]
+name = "walls"
+points = [[1.0, 0.5], [0.0, 0.5], [0.0, 0.0], [1.0, 0.0]]
+[[boundary]]
+name = "side"
+kind = "pressure"
+condition = "hydrostatic"
+level = 0.5
+points = [[1.0, 0.0], [1.0, 0.5]]
+[[fluid]]
+name = "water"
+box = { min = [0.0, 0.0], max = [1.0, 0.5] }
+[fluid_properties]
+nu = 1e-2
+gravity = [0.0, -9.81]
+[initial]
+hydrostatic_level = 0.5
+[time]
+end = 1.0
+[output]
+interval = 1.0
+)";
+
+TEST(FlowRun2D, StillWaterBesideAHydrostaticOpeningStaysStill) {
+  const auto dir = fresh_dir("hydrostatic_opening");
+  ASSERT_EQ(run_flow_2d(parse_scene(kStillWaterBesideAnOpening, "still.toml"), {dir}), 0);
+  std::ifstream in(dir / "diagnostics.csv");
+  std::string line;
+  std::getline(in, line);
+  double fastest = 0.0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    fastest = std::max(fastest, std::stod(cells.at(7)));  // max_speed
+  }
+  EXPECT_LT(fastest, 0.05 * std::sqrt(9.81 * 0.5));
+}
+
+// An open vertex holds fluid at the start only where there is fluid beside it: a column 1 m high
+// in a box 1.5 m high whose left side is an outlet, so the outlet's vertices above the column are
+// empty (they held the lattice cell's volume before, mass that was not there and that the ledger
+// then counted as outflow).
+TEST(FlowRun2D, OpenVerticesAboveTheWaterStartEmpty) {
+  const std::string scene = R"(
+[numerics]
+dr = 0.1
+[[boundary]]
+name = "walls"
+points = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.5], [0.0, 1.5]]
+[[boundary]]
+name = "dam_site"
+kind = "pressure"
+points = [[0.0, 1.5], [0.0, 0.0]]
+[[fluid]]
+name = "column"
+box = { min = [0.0, 0.0], max = [1.0, 1.0] }
+[fluid_properties]
+nu = 1e-2
+[initial]
+hydrostatic_level = 1.0
+[time]
+end = 0.02
+[output]
+interval = 0.02
+)";
+  const auto dir = fresh_dir("dry_outlet");
+  ASSERT_EQ(run_flow_2d(parse_scene(scene, "cut.toml", {"time.end=1e-9"}), {dir}), 0);
+  std::ifstream in(dir / "mass_ledger.csv");
+  std::string header, first;
+  std::getline(in, header);
+  std::getline(in, first);
+  std::vector<double> cells;
+  std::stringstream row(first);
+  for (std::string cell; std::getline(row, cell, ',');) cells.push_back(std::stod(cell));
+  // initial mass: 9 x 10 lattice particles (x = 0.1 .. 0.9, y = 0.1 .. 1.0) and the outlet's wet
+  // vertices y = 0.1 .. 0.9 with half a cell each: rho dr^2 (90 + 9 / 2) = 945 kg. The vertex
+  // level with the top row has fluid on one side only (wetness 0.5, as a wall vertex there) and
+  // the corners are wall vertices. With every open vertex full (y = 0.1 .. 1.4) it was 970.
+  EXPECT_NEAR(cells.at(3), 1000.0 * 0.01 * (90 + 9 * 0.5), 1e-6) << header;
+}
+
 // Runs the scene to its end, and again split at t = 0.5 (an output time, where the uninterrupted
 // run lands too) and resumed; the two end checkpoints must agree bit for bit.
 void expect_restart_reproduces(const std::string& scene, const std::string& name) {

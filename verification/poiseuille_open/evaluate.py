@@ -28,7 +28,7 @@ RHO, U, H, L = 1000.0, 1.0, 1.0, 3.0  # as in channel.toml and channel_inclined.
 SECTIONS = (0.75, 1.5, 2.25)  # s of the discharge sections
 PROFILE_RANGE = (1.0, 2.0)  # s range of the particles the profile is judged on
 EXPECT_KEYS = {"slope_error_at_most", "why_slope", "profile_order_at_least", "why_profile_order",
-               "profile_error_at_most", "why_profile", "discharge_error_at_most", "why_discharge",
+               "profile_error_at_most", "why_profile", "discharge_error_at_most_per_dr", "why_discharge",
                "count_fluctuation_layers_at_most", "why_count_fluctuation", "count_drift_layers_at_most",
                "why_count_drift", "ledger_closure_at_most", "why_ledger"}
 
@@ -138,7 +138,7 @@ def evaluate(case, ctx) -> CaseResult:
                                       expect["profile_order_at_least"], expect["why_profile_order"]))
         for d, x in zip(levels, m):
             checks.append(at_most(name, f"{label}, dr = {d}: discharge error", x["discharge_error"],
-                                  expect["discharge_error_at_most"], expect["why_discharge"]))
+                                  expect["discharge_error_at_most_per_dr"] * d / H, expect["why_discharge"]))
             checks.append(at_most(name, f"{label}, dr = {d}: particle count fluctuation (layers)", x["count_fluctuation"],
                                   expect["count_fluctuation_layers_at_most"], expect["why_count_fluctuation"]))
             checks.append(at_most(name, f"{label}, dr = {d}: particle count drift (layers)", abs(x["count_drift"]),

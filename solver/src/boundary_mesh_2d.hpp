@@ -24,8 +24,11 @@ enum class BoundaryKind { wall, velocity, pressure };
 
 // What an opening prescribes. Velocities are along the inward normal (positive: inflow).
 struct OpeningSpec {
-  enum class Profile { uniform, parabolic };
+  enum class Profile { uniform, parabolic, solitary };
   Profile profile = Profile::uniform;
+  // solitary (eqs 32-33, solitary_wave.hpp): the wave's amplitude A and the still-water depth d at
+  // the inlet, measured up (along -g) from its lowest point
+  double amplitude = 0.0, depth = 0.0;
   double speed = 0.0;     // uniform: the normal speed; parabolic: the mean normal speed over the opening
   // A time table of that speed, [t, speed] pairs with increasing t: linear in between, the end
   // values outside (a ramp lets an inflow start without an impulsive pressure). Empty: speed.

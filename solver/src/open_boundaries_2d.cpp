@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "format.hpp"
 #include "input_error.hpp"
@@ -48,6 +49,22 @@ OpenBoundaries2D::OpenBoundaries2D(UsawDiscretisation2D& disc, double rho, const
                        "leaving or entering through it has a vertex to go to");
     }
   }
+  // The lowest point of each opening along -g, its segments' end points included (the corner
+  // with the bed is a wall vertex): the bed of a solitary-wave inlet.
+  bed_level_.assign(mesh.polyline_name.size(), std::numeric_limits<double>::infinity());
+  if (gravity_.norm() > 0.0) {
+    const Vec2 up = -gravity_.normalized();
+    for (std::size_t s = 0; s < mesh.n_segments(); ++s) {
+      const auto i = static_cast<std::size_t>(mesh.segment_polyline[s]);
+      bed_level_[i] = std::min({bed_level_[i], mesh.segment_start(s).dot(up), mesh.segment_end(s).dot(up)});
+    }
+  }
+  for (std::size_t i = 0; i < mesh.polyline_name.size(); ++i) {
+    if (mesh.polyline_kind[i] == BoundaryKind::velocity && mesh.polyline_opening[i].profile == OpeningSpec::Profile::solitary &&
+        !(gravity_.norm() > 0.0)) {
+      throw InputError(disc_.source + ": opening '" + mesh.polyline_name[i] + "' has profile = \"solitary\", which needs gravity");
+    }
+  }
   vertex_pressure_.assign(mesh.n_vertices(), 0.0);
   segment_pressure_.assign(mesh.n_segments(), 0.0);
   for (std::size_t s = 0; s < mesh.n_segments(); ++s) {
@@ -85,10 +102,47 @@ double OpenBoundaries2D::normal_speed(int v) const {
   return parabolic_scale_[static_cast<std::size_t>(mesh.vertex_polyline[static_cast<std::size_t>(v)])] * 6.0 * speed * s * (1.0 - s);
 }
 
+const OpeningSpec& OpenBoundaries2D::spec_of_vertex(int v) const {
+  const auto& mesh = disc_.mesh;
+  return mesh.polyline_opening[static_cast<std::size_t>(mesh.vertex_polyline[static_cast<std::size_t>(v)])];
+}
+
+SolitaryWave OpenBoundaries2D::solitary_wave(const OpeningSpec& spec) const {
+  return {spec.amplitude, spec.depth, gravity_.norm()};
+}
+
+// Height of mesh vertex v above the lowest point of its opening, along -g.
+double OpenBoundaries2D::height_above_bed(int v) const {
+  const Vec2 up = -gravity_.normalized();
+  return disc_.mesh.vertex[static_cast<std::size_t>(v)].dot(up) -
+         bed_level_[static_cast<std::size_t>(disc_.mesh.vertex_polyline[static_cast<std::size_t>(v)])];
+}
+
+bool OpenBoundaries2D::above_the_wave(int v) const {
+  const auto& spec = spec_of_vertex(v);
+  return disc_.mesh.vertex_kind[static_cast<std::size_t>(v)] == BoundaryKind::velocity &&
+         spec.profile == OpeningSpec::Profile::solitary &&
+         height_above_bed(v) > solitary_wave(spec).total_depth(time_);
+}
+
+bool OpenBoundaries2D::is_dry(std::size_t a) const {
+  const int v = disc_.particles.vertex_id[a];
+  if (spec_of_vertex(v).profile == OpeningSpec::Profile::solitary &&
+      disc_.mesh.vertex_kind[static_cast<std::size_t>(v)] == BoundaryKind::velocity) {
+    return above_the_wave(v);  // the wave says where the inlet is wet, not the fluid beside it
+  }
+  return !dry_vertex_.empty() && dry_vertex_[static_cast<std::size_t>(v)];
+}
+
 Vec2 OpenBoundaries2D::vertex_velocity(std::size_t a) const {
   const auto& p = disc_.particles;
   const int v = p.vertex_id[a];
   if (disc_.mesh.vertex_kind[static_cast<std::size_t>(v)] == BoundaryKind::velocity) {
+    const auto& spec = spec_of_vertex(v);
+    if (spec.profile == OpeningSpec::Profile::solitary) {  // eq. (33)
+      const Vec2 u = solitary_wave(spec).velocity(height_above_bed(v), time_);
+      return u.x() * vertex_normal(v) - u.y() * gravity_.normalized();
+    }
     return normal_speed(v) * vertex_normal(v);  // eq. (19)
   }
   // eq. (26): the Shepard mean of the free particles
@@ -331,7 +385,13 @@ void OpenBoundaries2D::exchange_mass(double dt) {
       const auto [v0, v1] = mesh.segment_vertices[static_cast<std::size_t>(s)];
       const Vec2 u_s = 0.5 * (p.velocity[static_cast<std::size_t>(disc_.particle_of_vertex[v0])] +
                               p.velocity[static_cast<std::size_t>(disc_.particle_of_vertex[v1])]);
-      const int n_open = (mesh.vertex_kind[v0] != BoundaryKind::wall) + (mesh.vertex_kind[v1] != BoundaryKind::wall);
+      // A vertex above a solitary wave takes no share either: the segment at the wave's surface
+      // passes its flux to its wet vertex.
+      const auto takes_share = [&](int w) {
+        return mesh.vertex_kind[static_cast<std::size_t>(w)] != BoundaryKind::wall && !above_the_wave(w);
+      };
+      const int n_open = takes_share(v0) + takes_share(v1);
+      if (n_open == 0 || !takes_share(v)) continue;
       flux += mesh.segment_length[static_cast<std::size_t>(s)] * u_s.dot(mesh.segment_normal[static_cast<std::size_t>(s)]) / n_open;
     }
     auto& entry = ledger_[static_cast<std::size_t>(opening)];
@@ -344,7 +404,7 @@ void OpenBoundaries2D::exchange_mass(double dt) {
     // kept in [0, +m_ref/2]: it gives out at most what has come in through it (no debt of
     // particles still to cross), and what passes m_ref/2 leaves at once; the outflow then follows
     // the particles and the ledger counts what actually left. A dry vertex takes nothing in.
-    const bool dry = !dry_vertex_.empty() && dry_vertex_[static_cast<std::size_t>(v)];
+    const bool dry = is_dry(a);
     if (dry) flux = std::min(flux, 0.0);
     const double before = p.volume[a] + gained[a];
     double change = dt * flux;

@@ -2,8 +2,9 @@
 // with the imposed flux (eq. 15), release a free particle when their mass passes +m_ref/2, and take
 // the mass of free particles that leave through an opening segment with the weights of eq. (16)
 // (eq. 18). The fields they impose:
-//   velocity openings (eqs 19-22): u_v prescribed, (dp/dn)_s = 0, p_v the Shepard mean of the free
-//     particles' pressure;
+//   velocity openings (eqs 19-22): u_v prescribed (uniform, parabolic, or the solitary wave of
+//     eq. 33, whose inlet is wet up to d + eta(t) only: the vertices above take no flux and p = 0),
+//     (dp/dn)_s = 0, p_v the Shepard mean of the free particles' pressure;
 //   pressure openings (eqs 25-26): p_v prescribed, (du/dn)_s = 0 with u_v the Shepard mean of the
 //     free particles' velocity, (dp/dn)_s = (p_a - p_s) / dr_as in the PPE. p_v and p_s follow the
 //     opening's condition (section 5.4, OpeningSpec): constant; hydrostatic, evaluated at the
@@ -24,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "solitary_wave.hpp"
 #include "usaw_discretisation_2d.hpp"
 
 namespace sluice {
@@ -64,6 +66,9 @@ class OpenBoundaries2D {
   // each step with the wetness of the wall's dry vertices: they take in no flux (eq. 15 would
   // release particles above a free surface) and only give out what mass they still hold.
   void set_dry(std::vector<char> dry_vertex) { dry_vertex_ = std::move(dry_vertex); }
+  // Whether open vertex particle a is dry: a solitary-wave inlet's vertex above the wave's surface
+  // d + eta(t) (eq. 33), another open vertex by its measured wetness (set_dry).
+  bool is_dry(std::size_t a) const;
 
   // Evaluates the pressure conditions for the step from n to n+1 from the state at n (particle
   // pressures p^n, velocities u^n, neighbour lists): the Orlanski p_s advanced by dt (eq. 24, sign
@@ -97,6 +102,10 @@ class OpenBoundaries2D {
   const OpeningSpec& spec_of_segment(int s) const;
   // max(0, rho |g| (level - z)) at x, z = x . (-g / |g|) the elevation along -g.
   double hydrostatic_pressure(const Vec2& x, double level) const;
+  const OpeningSpec& spec_of_vertex(int v) const;
+  SolitaryWave solitary_wave(const OpeningSpec& spec) const;
+  double height_above_bed(int v) const;
+  bool above_the_wave(int v) const;
   void advance_orlanski(double dt);  // eq. (24), first line
   // p_v of every pressure vertex, then p_s of the segments that follow their vertices (Bernoulli).
   void evaluate_pressure_conditions();
@@ -106,6 +115,7 @@ class OpenBoundaries2D {
   Vec2 gravity_;
   double time_ = 0.0;
   std::vector<char> dry_vertex_;  // per mesh vertex; empty: all wet
+  std::vector<double> bed_level_;  // per polyline: its lowest point along -g
   std::vector<OpeningLedger> ledger_;
   std::vector<int> ledger_of_polyline_;
   std::vector<double> parabolic_scale_;  // per polyline

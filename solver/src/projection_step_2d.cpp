@@ -295,7 +295,9 @@ SolveReport ProjectionStep2D::solve_pressure(double dt, StageSeconds& seconds) {
   // otherwise its row is the Shepard mean of eq. (20).
   const auto shepard_row = [&](std::size_t a) { return velocity_vertex(a) && !flow_.pressure.inflow_neumann; };
   for (std::size_t a = 0; a < n_rows; ++a) {
-    known[a] = p.free_surface[a] || (open_.is_open_vertex(a) && !velocity_vertex(a));
+    // a dry velocity-opening vertex (above a solitary wave) has no fluid to carry a Neumann
+    // condition: p = 0, as at a free surface
+    known[a] = p.free_surface[a] || (open_.is_open_vertex(a) && (!velocity_vertex(a) || open_.is_dry(a)));
   }
   bool any_dirichlet = false;
   for (auto f : known) any_dirichlet = any_dirichlet || f;
@@ -324,7 +326,7 @@ SolveReport ProjectionStep2D::solve_pressure(double dt, StageSeconds& seconds) {
     if (known[a]) {
       A.column[k] = static_cast<int>(a);
       A.value[k] = 1.0;
-      rhs[a] = p.free_surface[a] ? 0.0 : open_.vertex_pressure(a);
+      rhs[a] = p.free_surface[a] || velocity_vertex(a) ? 0.0 : open_.vertex_pressure(a);
       continue;
     }
     if (shepard_row(a)) {

@@ -283,10 +283,17 @@ PolylineSpec read_boundary(toml::table& t, const std::string& path, const std::s
       line.opening.profile = OpeningSpec::Profile::uniform;
     } else if (profile == "parabolic") {
       line.opening.profile = OpeningSpec::Profile::parabolic;
+    } else if (profile == "solitary") {
+      line.opening.profile = OpeningSpec::Profile::solitary;
     } else {
-      r.fail("profile", "= \"" + profile + "\" is not a velocity profile (known: uniform, parabolic)");
+      r.fail("profile", "= \"" + profile + "\" is not a velocity profile (known: uniform, parabolic, solitary)");
     }
-    if (r.is_array("speed")) {
+    if (line.opening.profile == OpeningSpec::Profile::solitary) {
+      // eq. (33): the wave sets the velocity; amplitude and depth instead of a speed
+      line.opening.amplitude = r.positive("amplitude");
+      line.opening.depth = r.positive("depth");
+      if (r.has("speed")) r.fail("speed", "is not a key of profile = \"solitary\" (its speed is eq. 33's)");
+    } else if (r.is_array("speed")) {
       // [[t0, U0], [t1, U1], ...]: a time table
       line.opening.speed_table = r.points("speed");
       const auto& table = line.opening.speed_table;
@@ -302,6 +309,11 @@ PolylineSpec read_boundary(toml::table& t, const std::string& path, const std::s
       line.opening.speed = r.number("speed");
     }
     if (!std::isfinite(line.opening.speed)) r.fail("speed", "must be finite");
+    if (line.opening.profile != OpeningSpec::Profile::solitary) {
+      for (const char* key : {"amplitude", "depth"}) {
+        if (r.has(key)) r.fail(key, "is a key of profile = \"solitary\" only");
+      }
+    }
   } else if (kind == "pressure") {
     // eqs (25)-(26) with the condition of section 5.4 (see OpeningSpec).
     line.kind = BoundaryKind::pressure;

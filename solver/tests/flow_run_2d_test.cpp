@@ -14,6 +14,7 @@
 #include "checkpoint.hpp"
 #include "particles.hpp"
 #include "scene.hpp"
+#include "solitary_wave.hpp"
 
 namespace sluice {
 namespace {
@@ -257,6 +258,56 @@ interval = 0.02
   // level with the top row has fluid on one side only (wetness 0.5, as a wall vertex there) and
   // the corners are wall vertices. With every open vertex full (y = 0.1 .. 1.4) it was 970.
   EXPECT_NEAR(cells.at(3), 1000.0 * 0.01 * (90 + 9 * 0.5), 1e-6) << header;
+}
+
+// A solitary-wave inlet (eq. 33, A = 0.2, d = 0.5) on a flume: over the wave's passage the inlet
+// passes the wave's volume C int eta dt. Discretely the flux runs over the vertices under the
+// surface d + eta, the segment that the surface cuts passing half of its flux and the no-slip
+// corner at the bed the other half, so the wet length is the height of the highest wet vertex,
+// between d + eta - dr and d + eta: the mass in lies within dr / d below the imposed one (before
+// the bed was taken at the inlet's lowest open vertex, one dr up, it was 4.5 % above, at dr = 0.05).
+TEST(FlowRun2D, SolitaryWaveInletPassesTheWaveVolume) {
+  const std::string scene = R"(
+[numerics]
+dr = 0.1
+[[boundary]]
+name = "walls"
+points = [[0.0, 0.0], [6.0, 0.0], [6.0, 1.2], [0.0, 1.2]]
+[[boundary]]
+name = "inlet"
+kind = "velocity"
+profile = "solitary"
+amplitude = 0.2
+depth = 0.5
+points = [[0.0, 1.2], [0.0, 0.0]]
+[[fluid]]
+name = "water"
+box = { min = [0.0, 0.0], max = [6.0, 0.5] }
+[fluid_properties]
+nu = 1e-2
+[initial]
+hydrostatic_level = 0.5
+[time]
+end = 2.8
+[output]
+interval = 2.8
+)";
+  const auto dir = fresh_dir("solitary");
+  ASSERT_EQ(run_flow_2d(parse_scene(scene, "flume.toml"), {dir}), 0);
+  const SolitaryWave wave{0.2, 0.5, 9.81};
+  double imposed = 0.0;  // rho C int_0^2.8 eta dt, midpoint rule on 1e5 intervals
+  for (int i = 0; i < 100000; ++i) imposed += 1000.0 * wave.celerity() * wave.eta((i + 0.5) * 2.8e-5) * 2.8e-5;
+  std::ifstream in(dir / "mass_ledger.csv");
+  std::string header, line, last;
+  std::getline(in, header);
+  while (std::getline(in, line)) last = line;
+  std::vector<double> cells;
+  std::stringstream row(last);
+  for (std::string cell; std::getline(row, cell, ',');) cells.push_back(std::stod(cell));
+  ASSERT_EQ(cells.size(), 9u) << header;  // step,time,fluid_mass,initial_mass, inlet: in,out,created,removed, closure
+  EXPECT_LE(cells[4], imposed);
+  EXPECT_GE(cells[4], imposed * (1.0 - 0.1 / 0.5));
+  EXPECT_LT(std::abs(cells[8]), 1e-12 * cells[2] * 100);  // the ledger closes
 }
 
 // Runs the scene to its end, and again split at t = 0.5 (an output time, where the uninterrupted

@@ -74,6 +74,27 @@ TEST(Scene, ReadsASpeedTimeTable) {
             std::string::npos);
 }
 
+// profile = "solitary" (eq. 33) takes the wave's amplitude and the still depth instead of a speed.
+TEST(Scene, ReadsASolitaryWaveInlet) {
+  const auto s = parse_scene(kScene, "case.toml", {"boundary.0.kind=velocity", "boundary.0.profile=\"solitary\"",
+                                                   "boundary.0.amplitude=0.2", "boundary.0.depth=0.5"});
+  EXPECT_EQ(s.boundaries[0].opening.profile, OpeningSpec::Profile::solitary);
+  EXPECT_DOUBLE_EQ(s.boundaries[0].opening.amplitude, 0.2);
+  EXPECT_DOUBLE_EQ(s.boundaries[0].opening.depth, 0.5);
+  const std::vector<std::string> solitary = {"boundary.0.kind=velocity", "boundary.0.profile=\"solitary\""};
+  auto with = [&](std::vector<std::string> extra) {
+    extra.insert(extra.begin(), solitary.begin(), solitary.end());
+    return error_of(kScene, extra);
+  };
+  EXPECT_NE(with({"boundary.0.depth=0.5"}).find("'boundary.0.amplitude' is missing"), std::string::npos);
+  EXPECT_NE(with({"boundary.0.amplitude=0.2", "boundary.0.depth=-1"}).find("'boundary.0.depth' = -1"), std::string::npos);
+  EXPECT_NE(with({"boundary.0.amplitude=0.2", "boundary.0.depth=0.5", "boundary.0.speed=1"}).find("'boundary.0.speed' is not a key"),
+            std::string::npos);
+  EXPECT_NE(error_of(kScene, {"boundary.0.kind=velocity", "boundary.0.speed=1", "boundary.0.amplitude=0.2"})
+                .find("'boundary.0.amplitude' is a key of profile = \"solitary\" only"),
+            std::string::npos);
+}
+
 TEST(Scene, NamesTheKeyOfBadInput) {
   EXPECT_NE(error_of(kScene, {"numerics.dx=0.1"}).find("unknown key 'numerics.dx'"), std::string::npos);
   EXPECT_NE(error_of(kScene, {"numerics.dr=-1"}).find("'numerics.dr' = -1"), std::string::npos);

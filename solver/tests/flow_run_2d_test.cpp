@@ -215,6 +215,18 @@ TEST(FlowRun2D, StillWaterBesideAHydrostaticOpeningStaysStill) {
     fastest = std::max(fastest, std::stod(cells.at(7)));  // max_speed
   }
   EXPECT_LT(fastest, 0.05 * std::sqrt(9.81 * 0.5));
+  // The opening lets fluid both in and out (section 5.2): the still water's small motions release
+  // particles at its vertices and take others back.
+  std::ifstream ledger(dir / "mass_ledger.csv");
+  std::string header, last;
+  std::getline(ledger, header);
+  while (std::getline(ledger, line)) last = line;
+  std::vector<double> cells;
+  std::stringstream row(last);
+  for (std::string cell; std::getline(row, cell, ',');) cells.push_back(std::stod(cell));
+  ASSERT_EQ(cells.size(), 9u) << header;  // step,time,fluid_mass,initial_mass, side: in,out,created,removed, closure
+  EXPECT_GT(cells[6], 0.0);
+  EXPECT_GT(cells[7], 0.0);
 }
 
 // An open vertex holds fluid at the start only where there is fluid beside it: a column 1 m high

@@ -88,29 +88,17 @@ void restore_state(Particles<2>& p, Clock& clock, const FieldSet& f, const std::
   clock.step = f.counters.at("step");
 }
 
-// On restart the time series keeps its rows up to the checkpoint's step.
-void truncate_diagnostics(const std::filesystem::path& path, std::int64_t last_step) {
-  std::ifstream in(path);
-  std::ostringstream kept;
-  std::string line;
-  bool header = true;
-  while (std::getline(in, line)) {
-    if (header || std::stoll(line.substr(0, line.find(','))) <= last_step) kept << line << "\n";
-    header = false;
-  }
-  in.close();
-  std::ofstream(path) << kept.str();
-}
-
-// Probe rows (first column: time) written after the checkpoint a restart resumes from.
-void truncate_after_time(const std::filesystem::path& path, double last_time) {
+// On restart a time series keeps its header and the rows whose first column (the step of
+// diagnostics.csv and mass_ledger.csv, the time of a probe) is at most the checkpoint's: steps are
+// integers and times are printed with 17 digits, both exact as doubles.
+void truncate_after(const std::filesystem::path& path, double last) {
   if (!std::filesystem::exists(path)) return;
   std::ifstream in(path);
   std::ostringstream kept;
   std::string line;
   bool header = true;
   while (std::getline(in, line)) {
-    if (header || std::stod(line.substr(0, line.find(','))) <= last_time) kept << line << "\n";
+    if (header || std::stod(line.substr(0, line.find(','))) <= last) kept << line << "\n";
     header = false;
   }
   in.close();
@@ -143,9 +131,9 @@ int run_flow_2d(const Scene& scene, const FlowRunOptions& options) {
     restore_state(p, clock, *restored, checkpoint_path.string());
     disc.index_vertices();
     disc.refresh();
-    truncate_diagnostics(out / "diagnostics.csv", clock.step);
-    truncate_diagnostics(out / "mass_ledger.csv", clock.step);
-    for (const auto& probe : flow.probes) truncate_after_time(out / "probes" / (probe.name + ".csv"), clock.time);
+    truncate_after(out / "diagnostics.csv", static_cast<double>(clock.step));
+    truncate_after(out / "mass_ledger.csv", static_cast<double>(clock.step));
+    for (const auto& probe : flow.probes) truncate_after(out / "probes" / (probe.name + ".csv"), clock.time);
   } else {
     const double g = flow.fluid.gravity.norm();
     for (std::size_t a = 0; a < p.size(); ++a) {

@@ -49,6 +49,21 @@ std::filesystem::path fresh_dir(const std::string& name) {
   return dir;
 }
 
+// The data rows of a CSV time series (its header skipped), as numbers.
+std::vector<std::vector<double>> csv_rows(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::vector<double> cells;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(std::stod(cell));
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
 // Still water, 0.3 deep in a 1 x 0.5 box, with a free surface: the hydrostatic state is an
 // equilibrium of the discrete scheme (renormalised gradient, consistent Laplacian, dry vertices).
 const std::string kStillWater = R"(
@@ -133,15 +148,9 @@ to = [1.0, 1.0]
 TEST(FlowRun2D, OpeningsExchangeParticlesAndTheMassLedgerCloses) {
   const auto dir = fresh_dir("open_channel");
   ASSERT_EQ(run_flow_2d(parse_scene(kOpenChannel, "open.toml"), {dir}), 0);
-  std::ifstream in(dir / "mass_ledger.csv");
-  std::string header, line, last;
-  std::getline(in, header);
-  while (std::getline(in, line)) last = line;
-  std::vector<double> cells;
-  std::stringstream row(last);
-  for (std::string cell; std::getline(row, cell, ',');) cells.push_back(std::stod(cell));
+  const std::vector<double> cells = csv_rows(dir / "mass_ledger.csv").back();
   // step,time,fluid_mass,initial_mass, outlet: in,out,created,removed, inlet: in,out,created,removed, closure
-  ASSERT_EQ(cells.size(), 13u) << header;
+  ASSERT_EQ(cells.size(), 13u);
   const double mass = cells[2];
   EXPECT_NEAR(cells[8], 1000.0 * 1.0 * 1.0 * 1.0, 1e-6);  // rho U_mean H t through the inlet
   EXPECT_GT(cells[10], 50);                               // particles released at the inlet
@@ -204,27 +213,13 @@ interval = 1.0
 TEST(FlowRun2D, StillWaterBesideAHydrostaticOpeningStaysStill) {
   const auto dir = fresh_dir("hydrostatic_opening");
   ASSERT_EQ(run_flow_2d(parse_scene(kStillWaterBesideAnOpening, "still.toml"), {dir}), 0);
-  std::ifstream in(dir / "diagnostics.csv");
-  std::string line;
-  std::getline(in, line);
   double fastest = 0.0;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream row(line);
-    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
-    fastest = std::max(fastest, std::stod(cells.at(7)));  // max_speed
-  }
+  for (const auto& step : csv_rows(dir / "diagnostics.csv")) fastest = std::max(fastest, step.at(7));  // max_speed
   EXPECT_LT(fastest, 0.05 * std::sqrt(9.81 * 0.5));
   // The opening lets fluid both in and out (section 5.2): the still water's small motions release
   // particles at its vertices and take others back.
-  std::ifstream ledger(dir / "mass_ledger.csv");
-  std::string header, last;
-  std::getline(ledger, header);
-  while (std::getline(ledger, line)) last = line;
-  std::vector<double> cells;
-  std::stringstream row(last);
-  for (std::string cell; std::getline(row, cell, ',');) cells.push_back(std::stod(cell));
-  ASSERT_EQ(cells.size(), 9u) << header;  // step,time,fluid_mass,initial_mass, side: in,out,created,removed, closure
+  const std::vector<double> cells = csv_rows(dir / "mass_ledger.csv").back();
+  ASSERT_EQ(cells.size(), 9u);  // step,time,fluid_mass,initial_mass, side: in,out,created,removed, closure
   EXPECT_GT(cells[6], 0.0);
   EXPECT_GT(cells[7], 0.0);
 }
@@ -258,18 +253,12 @@ interval = 0.02
 )";
   const auto dir = fresh_dir("dry_outlet");
   ASSERT_EQ(run_flow_2d(parse_scene(scene, "cut.toml", {"time.end=1e-9"}), {dir}), 0);
-  std::ifstream in(dir / "mass_ledger.csv");
-  std::string header, first;
-  std::getline(in, header);
-  std::getline(in, first);
-  std::vector<double> cells;
-  std::stringstream row(first);
-  for (std::string cell; std::getline(row, cell, ',');) cells.push_back(std::stod(cell));
+  const std::vector<double> cells = csv_rows(dir / "mass_ledger.csv").front();
   // initial mass: 9 x 10 lattice particles (x = 0.1 .. 0.9, y = 0.1 .. 1.0) and the outlet's wet
   // vertices y = 0.1 .. 0.9 with half a cell each: rho dr^2 (90 + 9 / 2) = 945 kg. The vertex
   // level with the top row has fluid on one side only (wetness 0.5, as a wall vertex there) and
   // the corners are wall vertices. With every open vertex full (y = 0.1 .. 1.4) it was 970.
-  EXPECT_NEAR(cells.at(3), 1000.0 * 0.01 * (90 + 9 * 0.5), 1e-6) << header;
+  EXPECT_NEAR(cells.at(3), 1000.0 * 0.01 * (90 + 9 * 0.5), 1e-6);  // initial_mass
 }
 
 // A solitary-wave inlet (eq. 33, A = 0.2, d = 0.5) on a flume: over the wave's passage the inlet
@@ -309,14 +298,8 @@ interval = 2.8
   const SolitaryWave wave{0.2, 0.5, 9.81};
   double imposed = 0.0;  // rho C int_0^2.8 eta dt, midpoint rule on 1e5 intervals
   for (int i = 0; i < 100000; ++i) imposed += 1000.0 * wave.celerity() * wave.eta((i + 0.5) * 2.8e-5) * 2.8e-5;
-  std::ifstream in(dir / "mass_ledger.csv");
-  std::string header, line, last;
-  std::getline(in, header);
-  while (std::getline(in, line)) last = line;
-  std::vector<double> cells;
-  std::stringstream row(last);
-  for (std::string cell; std::getline(row, cell, ',');) cells.push_back(std::stod(cell));
-  ASSERT_EQ(cells.size(), 9u) << header;  // step,time,fluid_mass,initial_mass, inlet: in,out,created,removed, closure
+  const std::vector<double> cells = csv_rows(dir / "mass_ledger.csv").back();
+  ASSERT_EQ(cells.size(), 9u);  // step,time,fluid_mass,initial_mass, inlet: in,out,created,removed, closure
   EXPECT_LE(cells[4], imposed);
   EXPECT_GE(cells[4], imposed * (1.0 - 0.1 / 0.5));
   EXPECT_LT(std::abs(cells[8]), 1e-12 * cells[2] * 100);  // the ledger closes
@@ -343,10 +326,7 @@ void expect_restart_reproduces(const std::string& scene, const std::string& name
   // (t = 0).
   for (const char* series : {"diagnostics.csv", "mass_ledger.csv", "probes/discharge.csv"}) {
     if (!std::filesystem::exists(whole / series)) continue;
-    std::ifstream in(split / series);
-    std::string line;
-    long rows = -1;
-    while (std::getline(in, line)) ++rows;
+    const auto rows = static_cast<long>(csv_rows(split / series).size());
     EXPECT_EQ(rows, a.counters.at("step") + (std::string(series).starts_with("probes") ? 1 : 0)) << series;
   }
 }

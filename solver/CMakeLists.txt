@@ -10,22 +10,24 @@ endif()
 configure_file(src/io/summary/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/sluice/version.hpp @ONLY)
 
 # The solver's modules, one folder and one library each, bottom to top. Each library has its own
-# include directory and links only the modules it may use, so an include against this order does
-# not compile. One external dependency per module: SuiteSparse only in linear, HDF5 only in
+# include directory and links only the modules it may use ("inside": privately, for its .cpp files
+# only), so an include against this order does not compile. One external dependency per module: SuiteSparse only in linear, HDF5 only in
 # io/output, TOML only in io/scene, JSON only in io/summary.
 #   core        vectors, particles, periodicity, errors, messages   Eigen, OpenMP
 #   kernels     the Wendland kernel                                core
 #   neighbours  cell grid and neighbour lists                      core
 #   spec        the scene's parameter structs                      core
-#   geometry    boundary mesh, gamma, lattice fill (per dimension) core, spec; neighbours inside
+#   geometry    boundary mesh, gamma, lattice fill                 spec; neighbours inside
 #   operators   the USAW discretisation and its operators          geometry, kernels, neighbours
-#   linear      the sparse system and the PPE solvers              core, spec
+#   linear      the sparse system and the PPE solvers              spec
 #   physics     the projection step, openings, energy budget       operators, linear, spec
 #   io/scene    scene reading                                      spec
 #   io/output   snapshots and checkpoints                          core
 #   io/summary  the run summary                                    core
 #   io/probes   probes                                             operators, spec
-#   app         the flow run, operator check, resource estimate    all of the above
+#   app         the flow run, operator check, resource estimate    spec, geometry, io/output;
+#               and restart check                                  physics, operators, io/probes,
+#                                                                  io/summary inside
 
 add_library(sluice_core INTERFACE)
 target_include_directories(sluice_core INTERFACE src/core)
@@ -40,6 +42,7 @@ target_include_directories(sluice_neighbours INTERFACE src/neighbours)
 target_link_libraries(sluice_neighbours INTERFACE sluice_core)
 
 add_library(sluice_spec
+  src/spec/linear_solver_options.cpp
   src/spec/manufactured_field.cpp
 )
 target_include_directories(sluice_spec PUBLIC src/spec)
@@ -51,7 +54,7 @@ add_library(sluice_geometry
   src/geometry/lattice_fill_2d.cpp
 )
 target_include_directories(sluice_geometry PUBLIC src/geometry)
-target_link_libraries(sluice_geometry PUBLIC sluice_core PRIVATE sluice_neighbours)
+target_link_libraries(sluice_geometry PUBLIC sluice_spec PRIVATE sluice_neighbours)
 
 add_library(sluice_operators
   src/operators/usaw_discretisation_2d.cpp
@@ -66,23 +69,20 @@ add_library(sluice_linear
   src/linear/linear_solver.cpp
 )
 target_include_directories(sluice_linear PUBLIC src/linear PRIVATE ${UMFPACK_INCLUDE_DIR})
-target_link_libraries(sluice_linear PUBLIC sluice_core PRIVATE ${UMFPACK_LIBRARY})
+target_link_libraries(sluice_linear PUBLIC sluice_spec PRIVATE ${UMFPACK_LIBRARY})
 
 add_library(sluice_scene
   src/io/scene/scene.cpp
 )
 target_include_directories(sluice_scene PUBLIC src/io/scene)
-# scene.hpp still takes the spec structs from the geometry and linear headers.
-target_link_libraries(sluice_scene PUBLIC sluice_spec sluice_geometry sluice_linear
-  PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(sluice_scene PUBLIC sluice_spec PRIVATE tomlplusplus::tomlplusplus)
 
 add_library(sluice_physics
   src/physics/open_boundaries_2d.cpp
   src/physics/projection_step_2d.cpp
 )
 target_include_directories(sluice_physics PUBLIC src/physics)
-# The projection step still takes FlowSpec from scene.hpp.
-target_link_libraries(sluice_physics PUBLIC sluice_operators sluice_linear sluice_scene)
+target_link_libraries(sluice_physics PUBLIC sluice_operators sluice_linear sluice_spec)
 
 # HDF5 stays private: only snapshot_writer.cpp and checkpoint.cpp use it.
 add_library(sluice_output
@@ -104,7 +104,7 @@ add_library(sluice_probes
   src/io/probes/probes_2d.cpp
 )
 target_include_directories(sluice_probes PUBLIC src/io/probes)
-target_link_libraries(sluice_probes PUBLIC sluice_operators sluice_scene)
+target_link_libraries(sluice_probes PUBLIC sluice_operators sluice_spec)
 
 add_library(sluice_app
   src/app/flow_run_2d.cpp
@@ -114,7 +114,7 @@ add_library(sluice_app
   src/app/restart_check_2d.cpp
 )
 target_include_directories(sluice_app PUBLIC src/app)
-target_link_libraries(sluice_app PUBLIC sluice_scene sluice_geometry sluice_output
+target_link_libraries(sluice_app PUBLIC sluice_spec sluice_geometry sluice_output
   PRIVATE sluice_physics sluice_probes sluice_summary sluice_operators)
 
 add_executable(sluice app/sluice_main.cpp)

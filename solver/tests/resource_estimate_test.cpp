@@ -1,5 +1,6 @@
 // The resource estimate: its counts for a known scene, and refusal over the budget unless forced.
 #include "resource_estimate.hpp"
+#include "scene.hpp"
 
 #include <gtest/gtest.h>
 

@@ -17,6 +17,7 @@
 #include "checkpoint.hpp"
 #include "flow_run_2d.hpp"
 #include "input_error.hpp"
+#include "scene.hpp"
 #include "test_scenes.hpp"
 
 namespace sluice {

@@ -18,6 +18,7 @@
 #include "input_error.hpp"
 #include "interrupt.hpp"
 #include "landing_step.hpp"
+#include "lattice_fill_2d.hpp"
 #include "probes_2d.hpp"
 #include "projection_step_2d.hpp"
 #include "restart_check_2d.hpp"

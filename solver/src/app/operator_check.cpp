@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "input_error.hpp"
+#include "lattice_fill_2d.hpp"
 #include "run_summary.hpp"
 #include "usaw_discretisation_2d.hpp"
 #include "usaw_operators.hpp"

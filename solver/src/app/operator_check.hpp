@@ -6,7 +6,7 @@
 
 #include <filesystem>
 
-#include "scene.hpp"
+#include "scene_spec.hpp"
 
 namespace sluice {
 

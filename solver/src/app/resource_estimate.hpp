@@ -8,7 +8,7 @@
 #include <ostream>
 #include <string>
 
-#include "scene.hpp"
+#include "scene_spec.hpp"
 
 namespace sluice {
 

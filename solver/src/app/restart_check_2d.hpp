@@ -10,7 +10,7 @@
 
 #include "boundary_mesh_2d.hpp"
 #include "field_set.hpp"
-#include "scene.hpp"
+#include "scene_spec.hpp"
 
 namespace sluice {
 

@@ -16,22 +16,10 @@
 #include <vector>
 
 #include "boundary_mesh_2d.hpp"
+#include "fluid_region_spec.hpp"
 #include "vec.hpp"
 
 namespace sluice {
-
-struct FluidRegionSpec {
-  std::string name;
-  std::vector<Vec2> polygon;  // a closed polygon, either orientation
-};
-
-struct LatticeOptions {
-  std::optional<Vec2> origin;  // default: the lower-left corner of the fluid regions' bounding box
-  double perturbation = 0.0;   // uniform random displacement, as a fraction of dr, per component
-  std::uint64_t seed = 1;
-};
-
-inline constexpr double kMaxLatticePerturbation = 0.25;
 
 // In a periodic direction the lattice covers exactly one period, which must hold a whole number of dr.
 std::vector<Vec2> fill_fluid_2d(std::span<const FluidRegionSpec> regions, const BoundaryMesh2D& mesh,

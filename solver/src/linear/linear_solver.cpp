@@ -305,37 +305,16 @@ std::unique_ptr<LinearSolver> make_bicgstab(const LinearSolverOptions& options,
                                                           "Bi-CGSTAB (" + std::string(name) + ")");
 }
 
+// The names are the scene's (spec/linear_solver_options.cpp).
 struct PreconditionerEntry {
   PreconditionerKind kind;
-  std::string_view name;
   std::unique_ptr<LinearSolver> (*make_bicgstab)(const LinearSolverOptions&, std::string_view);
 };
 
 constexpr std::array kPreconditioners{
-    PreconditionerEntry{PreconditionerKind::jacobi, "jacobi", &make_bicgstab<JacobiPreconditioner>},
-    PreconditionerEntry{PreconditionerKind::ilut, "ilut", &make_bicgstab<IlutPreconditioner>},
+    PreconditionerEntry{PreconditionerKind::jacobi, &make_bicgstab<JacobiPreconditioner>},
+    PreconditionerEntry{PreconditionerKind::ilut, &make_bicgstab<IlutPreconditioner>},
 };
-
-struct SolverKindEntry {
-  LinearSolverKind kind;
-  std::string_view name;
-};
-
-constexpr std::array kSolverKinds{
-    SolverKindEntry{LinearSolverKind::bicgstab, "bicgstab"},
-    SolverKindEntry{LinearSolverKind::direct, "direct"},
-};
-
-template <class Entries>
-auto parse_kind(const Entries& entries, const std::string& name, std::string_view what) {
-  std::string known;
-  for (const auto& entry : entries) {
-    if (name == entry.name) return entry.kind;
-    known += (known.empty() ? "\"" : ", \"") + std::string(entry.name) + "\"";
-  }
-  throw std::invalid_argument("unknown " + std::string(what) + " \"" + name +
-                              "\"; known: " + known);
-}
 
 void check_options(const LinearSolverOptions& options) {
   if (!(options.tolerance > 0.0) || !std::isfinite(options.tolerance)) {
@@ -362,21 +341,15 @@ std::unique_ptr<LinearSolver> make_linear_solver(const LinearSolverOptions& opti
       return std::make_unique<DirectSolver>(options);
     case LinearSolverKind::bicgstab:
       for (const auto& entry : kPreconditioners) {
-        if (entry.kind == options.preconditioner) return entry.make_bicgstab(options, entry.name);
+        if (entry.kind == options.preconditioner) {
+          return entry.make_bicgstab(options, preconditioner_name(entry.kind));
+        }
       }
       throw std::invalid_argument("unknown preconditioner kind " +
                                   std::to_string(static_cast<int>(options.preconditioner)));
   }
   throw std::invalid_argument("unknown linear solver kind " +
                               std::to_string(static_cast<int>(options.kind)));
-}
-
-LinearSolverKind linear_solver_kind(const std::string& name) {
-  return parse_kind(kSolverKinds, name, "linear solver");
-}
-
-PreconditionerKind preconditioner_kind(const std::string& name) {
-  return parse_kind(kPreconditioners, name, "preconditioner");
 }
 
 }  // namespace sluice

@@ -9,24 +9,10 @@
 #include <span>
 #include <string>
 
+#include "linear_solver_options.hpp"
 #include "sparse_system.hpp"
 
 namespace sluice {
-
-enum class LinearSolverKind { bicgstab, direct };
-
-// Used by Bi-CGSTAB only. A new preconditioner is one enum value here plus one class (and its row
-// in the table) in linear_solver.cpp.
-enum class PreconditionerKind { jacobi, ilut };
-
-struct LinearSolverOptions {
-  LinearSolverKind kind = LinearSolverKind::bicgstab;
-  PreconditionerKind preconditioner = PreconditionerKind::jacobi;
-  double tolerance = 1e-8;  // on ||b - A x|| / ||b||, for the direct solver too
-  int max_iterations = 10000;
-  double ilut_drop_tolerance = 1e-4;
-  int ilut_fill_factor = 10;
-};
 
 struct SolveReport {
   bool converged = false;
@@ -52,10 +38,5 @@ class LinearSolver {
 };
 
 std::unique_ptr<LinearSolver> make_linear_solver(const LinearSolverOptions& options);
-
-// "bicgstab", "direct"; throws std::invalid_argument listing the known names.
-LinearSolverKind linear_solver_kind(const std::string& name);
-// "jacobi", "ilut"; throws std::invalid_argument listing the known names.
-PreconditionerKind preconditioner_kind(const std::string& name);
 
 }  // namespace sluice

@@ -10,7 +10,7 @@
 //      (dp/dn)_s = rho/dt (v~_s - v_wall) . n_s (eq. 14), solved by Bi-CGSTAB or UMFPACK; the
 //      Laplacian optionally made exact for linear fields (PressureOptions::consistent_laplacian);
 //   5. correction v = v~ - dt/rho G{p}: G+ (eq. 5) in the paper, G- renormalised by default here
-//      (see PressureGradient in scene.hpp);
+//      (see PressureGradient in flow_spec.hpp);
 //      within dr/2 of a wall the velocity into it is removed (a counted safeguard);
 //   6. advection r += dt v, plus Fickian shifting (Lind et al. 2012) with the USAW concentration
 //      gradient sum_b V_b grad w_ab - grad gamma_a, which vanishes on a uniform lattice at a wall;
@@ -26,10 +26,10 @@
 #include <string>
 
 #include "energy_budget.hpp"
+#include "flow_spec.hpp"
 #include "linear_solver.hpp"
 #include "open_boundaries_2d.hpp"
 #include "sparse_system.hpp"
-#include "scene.hpp"
 #include "usaw_discretisation_2d.hpp"
 
 namespace sluice {

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "scene.hpp"
+#include "flow_spec.hpp"
 #include "usaw_discretisation_2d.hpp"
 
 namespace sluice {

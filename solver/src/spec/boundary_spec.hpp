@@ -1,0 +1,59 @@
+// A boundary as a scene gives it: a polyline, its kind (wall or opening) and what an opening
+// prescribes. The boundary mesh (geometry/boundary_mesh_2d.hpp) is built from these.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "vec.hpp"
+
+namespace sluice {
+
+// wall: no-slip, eq. (14). velocity / pressure: openings with a prescribed velocity (eqs 19-22) or
+// pressure (eqs 25-26), through which fluid enters and leaves by vertex mass (eqs 15-18).
+enum class BoundaryKind { wall, velocity, pressure };
+
+// What an opening prescribes. Velocities are along the inward normal (positive: inflow).
+struct OpeningSpec {
+  enum class Profile { uniform, parabolic, solitary };
+  Profile profile = Profile::uniform;
+  // solitary (eqs 32-33, solitary_wave.hpp): the wave's amplitude A and the still-water depth d at
+  // the inlet, measured up (along -g) from its lowest point
+  double amplitude = 0.0, depth = 0.0;
+  double speed = 0.0;     // uniform: the normal speed; parabolic: the mean normal speed over the opening
+  // A time table of that speed, [t, speed] pairs with increasing t: linear in between, the end
+  // values outside (a ramp lets an inflow start without an impulsive pressure). Empty: speed.
+  std::vector<Vec2> speed_table;
+  // Pressure openings (eqs 25-26, section 5.4): what p_v and p_s are.
+  //   constant:    p = pressure;
+  //   hydrostatic: p = max(0, rho |g| (level - z)), z = x . (-g / |g|) the elevation along -g;
+  //   bernoulli:   p_v = -rho |u_v|^2 / 2 with u_v the Shepard velocity of eq. (26) (section 7.1);
+  //   radiative:   Orlanski (eqs 23-24) at the celerity C, p_s starting from pressure.
+  enum class PressureCondition { constant, hydrostatic, bernoulli, radiative };
+  PressureCondition condition = PressureCondition::constant;
+  double pressure = 0.0;  // constant: p on the opening; radiative: the initial p_s
+  double level = 0.0;     // hydrostatic: the free-surface elevation along -g, m
+  double celerity = 0.0;  // radiative: C of eq. (23), m/s
+
+  double speed_at(double t) const {
+    if (speed_table.empty()) return speed;
+    if (t <= speed_table.front().x()) return speed_table.front().y();
+    for (std::size_t i = 1; i < speed_table.size(); ++i) {
+      const Vec2& a = speed_table[i - 1];
+      const Vec2& b = speed_table[i];
+      if (t <= b.x()) return a.y() + (b.y() - a.y()) * (t - a.x()) / (b.x() - a.x());
+    }
+    return speed_table.back().y();
+  }
+};
+
+struct PolylineSpec {
+  std::string name;
+  std::vector<Vec2> points;
+  bool closed = false;
+  BoundaryKind kind = BoundaryKind::wall;
+  bool refine = true;  // split each edge into round(L / dr) segments; else edges are segments
+  OpeningSpec opening;  // for kind velocity or pressure
+};
+
+}  // namespace sluice

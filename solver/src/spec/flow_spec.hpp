@@ -1,0 +1,113 @@
+// A flow scene's physics and numerics of the time loop, as the scene gives them: fluid, time-step
+// rule, pressure solution, shifting, output, probes, initial state and physical bounds. The
+// projection step (physics/) runs with these; io/scene reads them.
+#pragma once
+
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "linear_solver_options.hpp"
+#include "vec.hpp"
+
+namespace sluice {
+
+struct FluidProperties {
+  double rho = 1000.0;  // kg/m^3
+  double nu = 1e-6;     // m^2/s
+  Vec2 gravity = Vec2(0.0, -9.81);
+};
+
+// Time-step rule (Violeau & Leroy 2015): dt = min(cfl h / |u|max, viscous h^2 / nu,
+// force sqrt(h / |g|), dt_max).
+struct TimeStepping {
+  double end_time = 0.0;
+  double cfl = 0.2;
+  double viscous = 0.125;
+  double force = 0.25;
+  double dt_max = std::numeric_limits<double>::infinity();
+};
+
+// The pressure gradient of the correction step. The seed paper uses G+ (eq. 5, antisymmetric and
+// skew-adjoint to D). G+ carries 2 p_a d_a / gamma_a with d_a the concentration deficit (see
+// usaw_operators.hpp): the lattice's mismatch next to walls (up to 30 % of grad gamma at h/dr = 2)
+// and, at a free surface, half the kernel; still water then does not stay still
+// (verification/hydrostatic_tank/README.md). G- (eq. 9) drops the p_a term but keeps the first-moment
+// error; G- renormalised by its first moment is exact for linear fields, so the hydrostatic state
+// is an equilibrium of the discrete scheme. It is the default; G+ and G- stay selectable.
+enum class PressureGradient { plus, minus, renormalised };
+
+struct PressureOptions {
+  LinearSolverOptions solver;
+  PressureGradient gradient = PressureGradient::renormalised;
+  double free_surface_threshold = 1.5;  // position divergence below which p = 0 (2-D: 2 in the bulk)
+  // Adds -2 G{p^n}_a . d_a / gamma_a to the Laplacian of eq. (27), with the pressure gradient of the
+  // previous step: the PPE is then exact for linear pressure fields next to walls and free surfaces.
+  bool consistent_laplacian = true;
+  // Velocity openings: the inflow through the Neumann condition of the projection (see
+  // ProjectionStep2D::predict_velocity); false is the seed's (dp/dn)_s = 0 with v~_v = u_v (eq. 19).
+  bool inflow_neumann = true;
+  // A vertex particle whose fluid concentration sum_{b free} V_b w_ab / gamma_a is below this is dry:
+  // it and the segments between two dry vertices leave the sums for the step (the wall above a
+  // free surface is not a boundary of the fluid). 0 keeps every vertex.
+  double dry_vertex_concentration = 0.75;
+  bool warm_start = true;
+};
+
+// What shifting does within the kernel support of the free surface, where grad C is dominated by
+// the missing fluid above it: keep only the part tangent to the surface (Lind et al. 2012), shift
+// none of those particles, or shift the surface's neighbours fully and the surface not at all.
+enum class ShiftingSurface { tangential, frozen, neighbours_full };
+
+// Fickian particle shifting (Lind et al. 2012): dr = -A h |v| dt grad C.
+struct ShiftingOptions {
+  double coefficient = 2.0;  // A; 0 switches shifting off
+  ShiftingSurface surface = ShiftingSurface::tangential;
+};
+
+struct OutputOptions {
+  double interval = 0.1;              // snapshots, probes
+  bool probe_every_step = false;      // probes after every step too: time averages of noisy fields
+  // > 0: a checkpoint every checkpoint_interval of simulated time (steps land on those times);
+  // 0: at the first output time after every checkpoint_wall_time seconds of wall time. Either
+  // way one at the end and one on SIGINT / SIGTERM.
+  double checkpoint_interval = 0.0;
+  double checkpoint_wall_time = 60.0;
+  std::vector<std::string> fields = {"velocity", "pressure", "gamma", "kind", "free_surface"};
+  int sort_interval = 20;             // steps between re-sorting particles by cell
+};
+
+struct ProbeSpec {
+  enum class Kind { point, line, section };
+  std::string name;
+  Kind kind = Kind::point;
+  Vec2 from = Vec2::Zero(), to = Vec2::Zero();  // point: from only
+  int n_points = 21;                            // line
+  std::string field = "pressure";               // point/line: pressure or velocity
+};
+
+struct InitialState {
+  Vec2 velocity = Vec2::Zero();
+  std::optional<double> hydrostatic_level;  // p = rho |g| (level - y) when given
+};
+
+// Bounds that the physics of a scene sets, so that particles beyond them are counted as stray in
+// diagnostics.csv (a dam break: no particle faster than sqrt(2 g H), none above the column's top).
+struct PhysicalBounds {
+  std::optional<double> speed;      // m/s
+  std::optional<double> elevation;  // m, along -g from the origin
+};
+
+struct FlowSpec {
+  FluidProperties fluid;
+  PhysicalBounds bounds;
+  TimeStepping time;
+  PressureOptions pressure;
+  ShiftingOptions shifting;
+  OutputOptions output;
+  InitialState initial;
+  std::vector<ProbeSpec> probes;
+};
+
+}  // namespace sluice

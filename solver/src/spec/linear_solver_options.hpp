@@ -1,0 +1,32 @@
+// The PPE solver as a scene chooses it (linear/linear_solver.hpp solves with these): the kind,
+// the preconditioner of Bi-CGSTAB, the tolerance and limits, and the names a scene gives them.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+namespace sluice {
+
+enum class LinearSolverKind { bicgstab, direct };
+
+// Used by Bi-CGSTAB only. A new preconditioner is one enum value here and its name in
+// linear_solver_options.cpp, plus one class (and its row in the table) in linear/linear_solver.cpp.
+enum class PreconditionerKind { jacobi, ilut };
+
+struct LinearSolverOptions {
+  LinearSolverKind kind = LinearSolverKind::bicgstab;
+  PreconditionerKind preconditioner = PreconditionerKind::jacobi;
+  double tolerance = 1e-8;  // on ||b - A x|| / ||b||, for the direct solver too
+  int max_iterations = 10000;
+  double ilut_drop_tolerance = 1e-4;
+  int ilut_fill_factor = 10;
+};
+
+// "bicgstab", "direct"; throws std::invalid_argument listing the known names.
+LinearSolverKind linear_solver_kind(const std::string& name);
+// "jacobi", "ilut"; throws std::invalid_argument listing the known names.
+PreconditionerKind preconditioner_kind(const std::string& name);
+// The name preconditioner_kind reads as kind.
+std::string_view preconditioner_name(PreconditionerKind kind);
+
+}  // namespace sluice

@@ -9,7 +9,7 @@
 #include "format.hpp"
 #include "input_error.hpp"
 #include "neighbour_list.hpp"
-#include "sparse_system.hpp"
+#include "ppe_assembly_2d.hpp"
 #include "usaw_operators.hpp"
 
 namespace sluice {
@@ -228,202 +228,37 @@ int ProjectionStep2D::detect_free_surface() {
   return count;
 }
 
-// With Neumann conditions only, the matrix below (rows sum_b V_b K_ab (p_a - p_b), K symmetric)
-// has the volumes V as its left null vector, so the system is solvable only if sum_a V_a rhs_a = 0.
-// Discretely that holds only approximately; pinning one particle without this correction puts the
-// whole residue at that particle (a pressure spike of about 2 rho g H next to it, measured).
-// Removing the mean as a uniform source gamma_a lambda spreads it instead.
-void ProjectionStep2D::remove_incompatible_mean(std::vector<double>& rhs) const {
-  const auto& p = disc_.particles;
-  double weighted = 0.0, weight = 0.0;
-  for (std::size_t a = 0; a < p.size(); ++a) {
-    weighted += p.volume[a] * rhs[a];
-    weight += p.volume[a] * p.gamma[a];
-  }
-  const double lambda = weighted / weight;
-  for (std::size_t a = 0; a < p.size(); ++a) rhs[a] -= p.gamma[a] * lambda;
-}
-
-// Stage 4: eq. (28) for walls, every row multiplied by -gamma_a so that the matrix has a
-// positive diagonal and non-positive off-diagonal entries (Jacobi and ILU like that):
-//   sum_b c_ab (p_a - p_b) = -gamma_a rho/dt D_a{v~} - 2 sum_s (dp/dn)_s |grad gamma_as|,
-// c_ab = -2 V_b w'(r_ab)/r_ab > 0, (dp/dn)_s = rho/dt (v~_s - v_wall) . n_s. Free-surface rows
-// are p = 0. Without any free surface the pressure is fixed to 0 at one particle (the PPE with
-// Neumann walls only determines it up to a constant).
+// Stage 4: the pressure Poisson equation (eqs 27-29, assembled in ppe_assembly_2d.cpp), solved
+// by Bi-CGSTAB or UMFPACK. Without a row of known pressure the level is fixed afterwards.
 SolveReport ProjectionStep2D::solve_pressure(double dt, StageSeconds& seconds) {
   auto t0 = std::chrono::steady_clock::now();
   auto& p = disc_.particles;
-  const auto view = disc_.view();
-  const double rho = flow_.fluid.rho;
   const auto n_rows = p.size();
-  const auto& mesh = disc_.mesh;
-  std::vector<Vec2> v_s(mesh.n_segments());
-  std::vector<double> dpdn_s(mesh.n_segments());
-  for (std::size_t s = 0; s < mesh.n_segments(); ++s) {
-    const auto [v0, v1] = mesh.segment_vertices[s];
-    v_s[s] = 0.5 * (predicted_[disc_.particle_of_vertex[v0]] + predicted_[disc_.particle_of_vertex[v1]]);
-    // eq. (14) on walls (v_wall = 0); (dp/dn)_s = 0 on velocity openings (eq. 19); pressure openings
-    // enter the matrix below (eq. 28)
-    dpdn_s[s] = mesh.segment_kind[s] == BoundaryKind::wall ? rho / dt * v_s[s].dot(mesh.segment_normal[s]) : 0.0;
-    if (mesh.segment_kind[s] == BoundaryKind::velocity && flow_.pressure.inflow_neumann) {
-      const auto imposed = [&](int v) {
-        const auto a = static_cast<std::size_t>(disc_.particle_of_vertex[static_cast<std::size_t>(v)]);
-        return open_.is_open_vertex(a) ? open_.vertex_velocity(a) : Vec2(Vec2::Zero());
-      };
-      const Vec2 u_s = 0.5 * (imposed(v0) + imposed(v1));
-      dpdn_s[s] = rho / dt * (v_s[s] - u_s).dot(mesh.segment_normal[s]);  // eq. (14) with v_wall = u_s
-    }
-  }
-  // G{p^n} on the current particles, for the consistent Laplacian (stage 4).
-  std::vector<Vec2>& previous_gradient = gradient_work_;
-  previous_gradient.assign(n_rows, Vec2::Zero());
+  // G{p^n} on the current particles, for the consistent Laplacian.
+  previous_pressure_gradient_.assign(n_rows, Vec2::Zero());
   if (flow_.pressure.consistent_laplacian) {
     const std::vector<double> p_s = segment_pressures();
     const auto n = static_cast<std::ptrdiff_t>(n_rows);
 #pragma omp parallel for schedule(static)
     for (std::ptrdiff_t ia = 0; ia < n; ++ia) {
-      previous_gradient[static_cast<std::size_t>(ia)] = pressure_gradient(PressureGradient::renormalised, p_s, static_cast<std::size_t>(ia));
+      previous_pressure_gradient_[static_cast<std::size_t>(ia)] = pressure_gradient(PressureGradient::renormalised, p_s, static_cast<std::size_t>(ia));
     }
   }
-  // Rows with a known pressure: free surface (p = 0) and open vertices (eq. 29: their rows removed,
-  // their values moved to the right-hand side; kept here as identity rows, which is the same).
-  std::vector<char>& known = known_work_;
-  known.assign(n_rows, 0);
-  const auto velocity_vertex = [&](std::size_t a) {
-    return open_.is_open_vertex(a) && disc_.mesh.vertex_kind[static_cast<std::size_t>(p.vertex_id[a])] == BoundaryKind::velocity;
-  };
-  // With the inflow through the Neumann condition a velocity-opening vertex keeps its PPE row, as a
-  // wall vertex does, so that its pressure carries that condition into the correction step;
-  // otherwise its row is the Shepard mean of eq. (20).
-  const auto shepard_row = [&](std::size_t a) { return velocity_vertex(a) && !flow_.pressure.inflow_neumann; };
-  for (std::size_t a = 0; a < n_rows; ++a) {
-    // a dry velocity-opening vertex (above a solitary wave) has no fluid to carry a Neumann
-    // condition: p = 0, as at a free surface
-    known[a] = p.free_surface[a] || (open_.is_open_vertex(a) && (!velocity_vertex(a) || open_.is_dry(a)));
-  }
-  bool any_dirichlet = false;
-  for (auto f : known) any_dirichlet = any_dirichlet || f;
-  const std::size_t pinned = any_dirichlet ? n_rows : 0;
-
-  SparseSystem& A = matrix_;  // a member, so its storage is reused from step to step
-  A.row_start.assign(n_rows + 1, 0);
-  for (std::size_t a = 0; a < n_rows; ++a) {
-    const bool dirichlet = known[a] || a == pinned;
-    std::int64_t entries = dirichlet ? 0 : static_cast<std::int64_t>(disc_.particle_pairs.of(a).size());
-    if (!dirichlet && shepard_row(a)) {
-      entries = 0;
-      for (const int b : disc_.particle_pairs.of(a)) entries += is_free(p, static_cast<std::size_t>(b));
-    }
-    A.row_start[a + 1] = A.row_start[a] + 1 + entries;
-  }
-  A.column.resize(static_cast<std::size_t>(A.row_start[n_rows]));
-  A.value.resize(A.column.size());
-  std::vector<double>& rhs = rhs_;
-  rhs.assign(n_rows, 0.0);
-  const auto n = static_cast<std::ptrdiff_t>(n_rows);
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t ia = 0; ia < n; ++ia) {
-    const auto a = static_cast<std::size_t>(ia);
-    auto k = static_cast<std::size_t>(A.row_start[a]);
-    if (known[a]) {
-      A.column[k] = static_cast<int>(a);
-      A.value[k] = 1.0;
-      rhs[a] = p.free_surface[a] || velocity_vertex(a) ? 0.0 : open_.vertex_pressure(a);
-      continue;
-    }
-    if (shepard_row(a)) {
-      // A velocity-opening vertex: p_v = its Shepard mean of the free particles, eq. (20), taken at
-      // n+1 (implicit) rather than from p^n as printed: the lagged value cannot follow a start or a
-      // change of the inflow, and the first row of particles is then pushed back out.
-      const auto neighbours = disc_.particle_pairs.of(a);
-      thread_local std::vector<std::pair<int, double>> row;
-      row.clear();
-      double weight = 0.0;
-      for (const int b : neighbours) {
-        if (!is_free(p, static_cast<std::size_t>(b))) continue;
-        const double w = p.volume[b] * disc_.kernel.w(view.r_ab(a, static_cast<std::size_t>(b)).norm());
-        row.emplace_back(b, -w);
-        weight += w;
-      }
-      for (auto& [col, val] : row) val /= weight > 0.0 ? weight : 1.0;  // no fluid beside it: p_v = 0
-      row.emplace_back(static_cast<int>(a), 1.0);
-      std::sort(row.begin(), row.end());
-      for (const auto& [col, val] : row) {
-        A.column[k] = col;
-        A.value[k++] = val;
-      }
-      rhs[a] = 0.0;
-      continue;
-    }
-    // The pinned row's right-hand side is still assembled: the compatibility sum needs it.
-    const bool assemble_row = a != pinned;
-    if (!assemble_row) {
-      A.column[k] = static_cast<int>(a);
-      A.value[k] = 1.0;
-    }
-    // Columns in increasing order: the diagonal slots in among the sorted neighbours.
-    const auto neighbours = disc_.particle_pairs.of(a);
-    thread_local std::vector<std::pair<int, double>> row;  // reused: no allocation per particle
-    row.clear();
-    double diagonal = 0.0;
-    Vec2 deficit = Vec2::Zero();  // d_a of concentration_deficit, from the same loop: V_b grad w_ab = V_b (w'/r) r_ab
-    for (const int b : neighbours) {
-      const Vec2 r = view.r_ab(a, static_cast<std::size_t>(b));
-      const double v_w = p.volume[b] * disc_.kernel.dw_over_r(r.norm());
-      deficit += v_w * r;
-      if (!assemble_row) continue;
-      diagonal -= 2.0 * v_w;
-      row.emplace_back(b, 2.0 * v_w);
-    }
-    // Pressure openings, eq. (28): (dp/dn)_s = (p_a - p_s) / dr_as with dr_as = max(r_as . n_s, dr).
-    double opening_rhs = 0.0;
-    const auto segments = disc_.segment_pairs.of(a);
-    for (std::size_t j = 0; j < segments.size(); ++j) {
-      const int s = segments[j];
-      if (mesh.segment_kind[s] != BoundaryKind::pressure) continue;
-      const Vec2 r_as = disc_.r_a_to_segment_start(a, s);
-      const double normal_distance = r_as.dot(mesh.segment_normal[s]);
-      const double dr_as = std::max(normal_distance, dr_);
-      const double c = 2.0 * disc_.grad_gamma[disc_.segment_pairs.offset[a] + j].norm() / dr_as;
-      diagonal += c;
-      const Vec2 foot = mesh.segment_start(s) + r_as - normal_distance * mesh.segment_normal[s];
-      opening_rhs += c * open_.segment_pressure_at(s, foot);
-    }
-    if (assemble_row) {
-      row.emplace_back(static_cast<int>(a), diagonal);
-      std::sort(row.begin(), row.end());
-      for (const auto& [col, val] : row) {
-        A.column[k] = col;
-        A.value[k++] = val;
-      }
-    }
-    const double div = divergence<2>(view, predicted_, v_s, a);
-    const double wall = laplacian_boundary<2, double>(view, {}, dpdn_s, a);  // -2 sum (dp/dn)|grad gamma|
-    rhs[a] = -p.gamma[a] * rho / dt * div + wall + opening_rhs;
-    if (flow_.pressure.consistent_laplacian) {
-      // The pair sum above is 2 c . d_a on a linear field c . r; subtracting 2 G{p^n} . d_a makes the
-      // row exact for it (with the gradient of the step before: it is lagged, exact at rest).
-      for (std::size_t j = 0; j < segments.size(); ++j) deficit -= disc_.grad_gamma[disc_.segment_pairs.offset[a] + j];
-      rhs[a] -= 2.0 * previous_gradient[a].dot(deficit);
-    }
-  }
-  if (!any_dirichlet) {
-    remove_incompatible_mean(rhs);
-    rhs[pinned] = 0.0;
-  }
+  assemble_pressure_poisson_2d(disc_, open_, flow_.pressure, flow_.fluid.rho, dt, dr_, predicted_,
+                               previous_pressure_gradient_, ppe_);
   seconds.ppe_assembly += seconds_since(t0);
   t0 = std::chrono::steady_clock::now();
-  pressure_work_.assign(p.pressure.begin(), p.pressure.end());
-  if (!flow_.pressure.warm_start) std::fill(pressure_work_.begin(), pressure_work_.end(), 0.0);
-  const SolveReport report = linear_solver_->solve(A, rhs, pressure_work_);
+  pressure_solution_.assign(p.pressure.begin(), p.pressure.end());
+  if (!flow_.pressure.warm_start) std::fill(pressure_solution_.begin(), pressure_solution_.end(), 0.0);
+  const SolveReport report = linear_solver_->solve(ppe_.matrix, ppe_.rhs, pressure_solution_);
   seconds.ppe_solve += seconds_since(t0);
-  if (report.converged && !any_dirichlet) {
+  if (report.converged && ppe_.pinned_row) {
     // Without a free surface the level of p is free; G+ is not invariant to it (2 p_a d_a), and a
     // negative level makes that term attract particles (tensile instability), so fix min p = 0.
-    const double lowest = *std::min_element(pressure_work_.begin(), pressure_work_.end());
-    for (double& x : pressure_work_) x -= lowest;
+    const double lowest = *std::min_element(pressure_solution_.begin(), pressure_solution_.end());
+    for (double& x : pressure_solution_) x -= lowest;
   }
-  if (report.converged) std::copy(pressure_work_.begin(), pressure_work_.end(), p.pressure.begin());
+  if (report.converged) std::copy(pressure_solution_.begin(), pressure_solution_.end(), p.pressure.begin());
   return report;
 }
 

@@ -8,7 +8,8 @@
 //   3b. openings: the pressure conditions of the step (Orlanski, Bernoulli; open_boundaries_2d.hpp);
 //   4. pressure Poisson equation L{p} = rho/dt D{v~} (eqs 27, 28) with the wall Neumann condition
 //      (dp/dn)_s = rho/dt (v~_s - v_wall) . n_s (eq. 14), solved by Bi-CGSTAB or UMFPACK; the
-//      Laplacian optionally made exact for linear fields (PressureOptions::consistent_laplacian);
+//      Laplacian optionally made exact for linear fields (PressureOptions::consistent_laplacian;
+//      the assembly in ppe_assembly_2d.hpp);
 //   5. correction v = v~ - dt/rho G{p}: G+ (eq. 5) in the paper, G- renormalised by default here
 //      (see PressureGradient in flow_spec.hpp);
 //      within dr/2 of a wall the velocity into it is removed (a counted safeguard);
@@ -29,7 +30,7 @@
 #include "flow_spec.hpp"
 #include "linear_solver.hpp"
 #include "open_boundaries_2d.hpp"
-#include "sparse_system.hpp"
+#include "ppe_assembly_2d.hpp"
 #include "usaw_discretisation_2d.hpp"
 
 namespace sluice {
@@ -91,7 +92,6 @@ class ProjectionStep2D {
   void predict_velocity(double dt);
   int detect_free_surface();
   SolveReport solve_pressure(double dt, StageSeconds& seconds);
-  void remove_incompatible_mean(std::vector<double>& rhs) const;
   void correct_velocity(double dt);
   int keep_off_the_walls();  // returns how many particles it held
   bool keep_off_the_walls(std::size_t a);
@@ -107,12 +107,10 @@ class ProjectionStep2D {
   OpenBoundaries2D open_;
   std::vector<Vec2> predicted_;           // v~ on every particle
   std::vector<Vec2> viscous_increment_;  // dt nu L{u} of the prediction, for the energy budget
-  std::vector<double> pressure_work_;
-  SparseSystem matrix_;
-  std::vector<double> rhs_;
-  std::vector<Vec2> gradient_work_;
+  std::vector<double> pressure_solution_;
+  PressurePoissonSystem ppe_;  // reused from step to step
+  std::vector<Vec2> previous_pressure_gradient_;  // G{p^n} for the consistent Laplacian
   std::vector<Mat<2>> inverse_moment_;  // M_a^-1 of the renormalised gradient, this step's positions
-  std::vector<char> known_work_;
 };
 
 }  // namespace sluice

@@ -19,6 +19,20 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// The wall time of the stages between two laps, for StageSeconds.
+class Stopwatch {
+ public:
+  double lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double seconds = std::chrono::duration<double>(now - start_).count();
+    start_ = now;
+    return seconds;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
 bool is_free(const Particles<2>& p, std::size_t a) { return p.kind[a] == ParticleKind::free; }
 
 }  // namespace
@@ -126,8 +140,10 @@ Vec2 ProjectionStep2D::pressure_gradient(PressureGradient kind, std::span<const 
 }
 
 // M_a^-1 of the renormalised gradient, once per step for the positions of the step: the PPE's
-// G{p^n} and the correction's G{p^n+1} share it.
+// G{p^n} and the correction's G{p^n+1} share it. Only where the scene uses that gradient.
 void ProjectionStep2D::invert_gradient_moments() {
+  const bool renormalised = flow_.pressure.gradient == PressureGradient::renormalised || flow_.pressure.consistent_laplacian;
+  if (!renormalised) return;
   const auto& p = disc_.particles;
   const auto view = disc_.view();
   inverse_moment_.resize(p.size());
@@ -142,7 +158,19 @@ void ProjectionStep2D::invert_gradient_moments() {
 
 // Stage 2: v~ = v + dt (nu L{u} + g) on free particles (eq. 13, third line, B = nu constant);
 // the wall term uses (du/dn)_as = (u_a - u_s) / dr_as with dr_as = max(r_as . n_s, dr) (eq. 21).
-void ProjectionStep2D::predict_velocity(double dt) {
+// The budget's viscous and body-force work; energy.kinetic follows E_k through the velocity
+// stages (E_k^n on entry here, E_k^{n+1} after the last).
+void ProjectionStep2D::predict_velocity(double dt, EnergyBudget& energy) {
+  auto& p = disc_.particles;
+  energy.kinetic = kinetic_energy<2>(p, p.velocity, flow_.fluid.rho);
+  predict_free_and_vertex_velocities(dt);
+  energy.work_viscous = kinetic_energy_change<2>(p, p.velocity, viscous_increment_, flow_.fluid.rho);
+  const double predicted = kinetic_energy<2>(p, predicted_, flow_.fluid.rho);
+  energy.work_body_force = predicted - (energy.kinetic + energy.work_viscous);
+  energy.kinetic = predicted;
+}
+
+void ProjectionStep2D::predict_free_and_vertex_velocities(double dt) {
   auto& p = disc_.particles;
   const auto view = disc_.view();
   const double nu = flow_.fluid.nu;
@@ -264,7 +292,7 @@ SolveReport ProjectionStep2D::solve_pressure(double dt, StageSeconds& seconds) {
 
 // Stage 5: v = v~ - dt/rho G{p} on free particles (G+ of eq. 5 in the paper; the scene chooses,
 // see PressureGradient), p_s the mean of its vertices.
-void ProjectionStep2D::correct_velocity(double dt) {
+void ProjectionStep2D::correct_velocity(double dt, EnergyBudget& energy) {
   auto& p = disc_.particles;
   const std::vector<double> p_s = segment_pressures();
   const double scale = dt / flow_.fluid.rho;
@@ -275,10 +303,14 @@ void ProjectionStep2D::correct_velocity(double dt) {
     if (is_free(p, a)) p.velocity[a] = predicted_[a] - scale * pressure_gradient(flow_.pressure.gradient, p_s, a);
   }
   if (open_.any()) open_.impose_vertex_velocities();  // Dirichlet u_v (eqs 19, 26)
+  const double after_pressure = kinetic_energy<2>(p, p.velocity, flow_.fluid.rho);
+  energy.work_pressure = after_pressure - energy.kinetic;
+  energy.kinetic = after_pressure;
 }
 
-// The wall safeguard (below) on every free particle within dr/2 of a wall.
-int ProjectionStep2D::keep_off_the_walls() {
+// The wall safeguard (below) on every free particle within dr/2 of a wall, and the kinetic energy
+// it removes.
+int ProjectionStep2D::keep_off_the_walls(EnergyBudget& energy) {
   const auto& p = disc_.particles;
   const auto n = static_cast<std::ptrdiff_t>(p.size());
   int held = 0;
@@ -287,6 +319,9 @@ int ProjectionStep2D::keep_off_the_walls() {
     const auto a = static_cast<std::size_t>(ia);
     if (is_free(p, a) && disc_.wall_distance[a] < 0.5 * dr_) held += keep_off_the_walls(a) ? 1 : 0;
   }
+  const double after_safeguard = kinetic_energy<2>(p, p.velocity, flow_.fluid.rho);
+  energy.safeguard = after_safeguard - energy.kinetic;
+  energy.kinetic = after_safeguard;
   return held;
 }
 
@@ -371,6 +406,7 @@ void ProjectionStep2D::advect_and_shift(double dt, EnergyBudget& energy) {
     if (!is_free(p, a)) continue;
     p.position[a] = disc_.periodicity.wrap(p.position[a] + dt * p.velocity[a] + shift[a]);
   }
+  energy.potential = potential_energy<2>(p, flow_.fluid.rho, flow_.fluid.gravity);
 }
 
 void ProjectionStep2D::check_finite(std::int64_t step) const {
@@ -384,32 +420,13 @@ void ProjectionStep2D::check_finite(std::int64_t step) const {
   }
 }
 
-StepReport ProjectionStep2D::advance(double dt, std::int64_t step, double time) {
-  StepReport report;
-  open_.set_time(time + dt);  // the openings impose their values of t^{n+1}
-  report.dt = dt;
-  auto t0 = std::chrono::steady_clock::now();
-  mark_dry_vertices();
-  const bool renormalised = flow_.pressure.gradient == PressureGradient::renormalised || flow_.pressure.consistent_laplacian;
-  if (renormalised) invert_gradient_moments();
-  auto& p = disc_.particles;
-  const double rho = flow_.fluid.rho;
-  const Vec2 g = flow_.fluid.gravity;
-  EnergyBudget& energy = report.energy;
-  const double initial = kinetic_energy<2>(p, p.velocity, rho);
-  predict_velocity(dt);
-  energy.work_viscous = kinetic_energy_change<2>(p, p.velocity, viscous_increment_, rho);
-  const double predicted = kinetic_energy<2>(p, predicted_, rho);
-  energy.work_body_force = predicted - (initial + energy.work_viscous);
-  report.n_free_surface = detect_free_surface();
-  // The pressure openings' values for the PPE, from p^n and u^n (eq. 24; section 7.1).
-  if (open_.any()) open_.update_pressure_conditions(dt);
-  report.seconds.operators += seconds_since(t0);
+// Stage 4 with the lagged G{p^n} of the consistent Laplacian, which carries the divergence
+// correction of the step before and so scales as 1/dt: after a change of dt (a step shortened to
+// land on an output time, or the step after it) it is that many times off and kicked particles
+// (5 -> 27 m/s in the dam break). Then the PPE is solved once more with the gradient of this step's
+// first solution.
+void ProjectionStep2D::project_pressure(double dt, std::int64_t step, StepReport& report) {
   report.ppe = solve_pressure(dt, report.seconds);
-  // The consistent Laplacian's G{p^n} carries the divergence correction of the step before, which
-  // scales as 1/dt: after a change of dt (a step shortened to land on an output time, or the step
-  // after it) the lagged gradient is that many times off and kicked particles (5 -> 27 m/s in the
-  // dam break). Then the PPE is solved once more with the gradient of this step's first solution.
   const bool dt_changed = previous_dt_ > 0.0 && std::abs(dt / previous_dt_ - 1.0) > kLaggedDtChange;
   if (flow_.pressure.consistent_laplacian && dt_changed && report.ppe.converged) {
     const int first_iterations = report.ppe.iterations;
@@ -421,30 +438,26 @@ StepReport ProjectionStep2D::advance(double dt, std::int64_t step, double time) 
   if (!report.ppe.converged) {
     throw RunFailure("pressure solve failed at step " + std::to_string(step) + ": " + report.ppe.message);
   }
-  t0 = std::chrono::steady_clock::now();
-  correct_velocity(dt);
-  const double after_pressure = kinetic_energy<2>(p, p.velocity, rho);
-  report.n_held_off_walls = keep_off_the_walls();
-  const double after_safeguard = kinetic_energy<2>(p, p.velocity, rho);
-  energy.work_pressure = after_pressure - predicted;
-  energy.safeguard = after_safeguard - after_pressure;
-  check_finite(step);
-  advect_and_shift(dt, energy);  // the velocities, and so E_k, stay as the safeguard left them
-  energy.kinetic = after_safeguard;
-  energy.potential = potential_energy<2>(p, rho, g);
-  if (open_.any()) {
-    const double before = energy.kinetic + energy.potential;
-    try {
-      open_.exchange_mass(dt);  // eqs (15)-(18)
-    } catch (const InputError& e) {
-      throw RunFailure("open boundary at step " + std::to_string(step) + ": " + e.what());
-    }
-    energy.kinetic = kinetic_energy<2>(p, p.velocity, rho);
-    energy.potential = potential_energy<2>(p, rho, g);
-    energy.openings = energy.kinetic + energy.potential - before;
+}
+
+// Stage 6b: eqs (15)-(18), and the mechanical energy the particles that entered and left carry.
+void ProjectionStep2D::exchange_mass_at_openings(double dt, std::int64_t step, EnergyBudget& energy) {
+  if (!open_.any()) return;
+  const auto& p = disc_.particles;
+  const double before = energy.kinetic + energy.potential;
+  try {
+    open_.exchange_mass(dt);
+  } catch (const InputError& e) {
+    throw RunFailure("open boundary at step " + std::to_string(step) + ": " + e.what());
   }
-  report.seconds.operators += seconds_since(t0);
-  t0 = std::chrono::steady_clock::now();
+  energy.kinetic = kinetic_energy<2>(p, p.velocity, flow_.fluid.rho);
+  energy.potential = potential_energy<2>(p, flow_.fluid.rho, flow_.fluid.gravity);
+  energy.openings = energy.kinetic + energy.potential - before;
+}
+
+// Stage 7: neighbour lists, gamma (eq. 6) and grad gamma_as (eq. 7) for the new positions, with
+// the particles re-sorted by cell every output.sort_interval steps.
+void ProjectionStep2D::refresh_neighbours(std::int64_t step) {
   try {
     if (step % flow_.output.sort_interval == 0) {
       disc_.sort_by_cell();
@@ -454,7 +467,32 @@ StepReport ProjectionStep2D::advance(double dt, std::int64_t step, double time) 
   } catch (const InputError& e) {
     throw RunFailure("a particle left the domain at step " + std::to_string(step) + ": " + e.what());
   }
-  report.seconds.neighbours += seconds_since(t0);
+}
+
+// The stages in the paper's order (section 4; projection_step_2d.hpp lists them). Stage 1, the
+// time step, is the caller's (allowed_dt).
+StepReport ProjectionStep2D::advance(double dt, std::int64_t step, double time) {
+  StepReport report;
+  report.dt = dt;
+  EnergyBudget& energy = report.energy;
+  open_.set_time(time + dt);  // the openings impose their values of t^{n+1}
+  Stopwatch clock;
+  mark_dry_vertices();                                      // stage 1b
+  invert_gradient_moments();                                // M_a^-1 for this step's positions
+  predict_velocity(dt, energy);                             // stage 2, eqs (13), (20), (21)
+  report.n_free_surface = detect_free_surface();            // stage 3
+  if (open_.any()) open_.update_pressure_conditions(dt);    // stage 3b, eqs (23)-(26)
+  report.seconds.operators += clock.lap();
+  project_pressure(dt, step, report);                       // stage 4, eqs (14), (27)-(29)
+  clock.lap();                                              // (stage 4 times itself)
+  correct_velocity(dt, energy);                             // stage 5, eq. (5) or (9)
+  report.n_held_off_walls = keep_off_the_walls(energy);     // the wall safeguard
+  check_finite(step);
+  advect_and_shift(dt, energy);                             // stage 6
+  exchange_mass_at_openings(dt, step, energy);              // stage 6b, eqs (15)-(18)
+  report.seconds.operators += clock.lap();
+  refresh_neighbours(step);                                 // stage 7, eqs (6), (7)
+  report.seconds.neighbours += clock.lap();
   return report;
 }
 

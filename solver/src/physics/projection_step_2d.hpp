@@ -89,14 +89,18 @@ class ProjectionStep2D {
   std::vector<double> segment_pressures() const;
   Vec2 pressure_gradient(PressureGradient kind, std::span<const double> p_s, std::size_t a) const;
   void invert_gradient_moments();
-  void predict_velocity(double dt);
+  void predict_velocity(double dt, EnergyBudget& energy);
+  void predict_free_and_vertex_velocities(double dt);
   int detect_free_surface();
+  void project_pressure(double dt, std::int64_t step, StepReport& report);
   SolveReport solve_pressure(double dt, StageSeconds& seconds);
-  void correct_velocity(double dt);
-  int keep_off_the_walls();  // returns how many particles it held
+  void correct_velocity(double dt, EnergyBudget& energy);
+  int keep_off_the_walls(EnergyBudget& energy);  // returns how many particles it held
   bool keep_off_the_walls(std::size_t a);
   bool remove_part_into_walls(std::size_t a, Vec2& v, double within) const;
   void advect_and_shift(double dt, EnergyBudget& energy);
+  void exchange_mass_at_openings(double dt, std::int64_t step, EnergyBudget& energy);
+  void refresh_neighbours(std::int64_t step);
   void check_finite(std::int64_t step) const;
 
   UsawDiscretisation2D& disc_;

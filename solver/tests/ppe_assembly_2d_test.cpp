@@ -21,7 +21,8 @@ const Vec2 kGravity(0.0, -9.81);
 
 // The unit box of walls, filled with water up to y = level.
 UsawDiscretisation2D box(double dr, double level) {
-  const std::vector<PolylineSpec> walls = {{"walls", {{0, 0}, {1, 0}, {1, 1}, {0, 1}}, true, BoundaryKind::wall, true, {}}};
+  const std::vector<PolylineSpec> walls = {
+      {"walls", {{0, 0}, {1, 0}, {1, 1}, {0, 1}}, true, BoundaryKind::wall, true, {}}};
   const std::vector<FluidRegionSpec> water = {{"water", {{0, 0}, {1, 0}, {1, level}, {0, level}}}};
   auto mesh = build_boundary_mesh_2d(walls, dr, "t");
   const auto fluid = fill_fluid_2d(water, mesh, dr, LatticeOptions{}, "t");
@@ -36,12 +37,14 @@ void mark_top_row(UsawDiscretisation2D& d, double dr) {
     if (p.kind[a] == ParticleKind::free) top = std::max(top, p.position[a].y());
   }
   for (std::size_t a = 0; a < p.size(); ++a) {
-    p.free_surface[a] = p.kind[a] == ParticleKind::free && p.position[a].y() > top - 0.5 * dr ? 1 : 0;
+    p.free_surface[a] =
+        p.kind[a] == ParticleKind::free && p.position[a].y() > top - 0.5 * dr ? 1 : 0;
   }
 }
 
 // (A x)_a and sum_k |A_ak x_k|, the scale its round-off is measured against.
-std::pair<double, double> row_times(const SparseSystem& A, const std::vector<double>& x, std::size_t a) {
+std::pair<double, double> row_times(const SparseSystem& A, const std::vector<double>& x,
+                                    std::size_t a) {
   double sum = 0.0, scale = 0.0;
   for (auto k = A.row_start[a]; k < A.row_start[a + 1]; ++k) {
     const double term = A.value[k] * x[static_cast<std::size_t>(A.column[k])];
@@ -52,12 +55,12 @@ std::pair<double, double> row_times(const SparseSystem& A, const std::vector<dou
 }
 
 bool identity_row(const SparseSystem& A, std::size_t a) {
-  return A.row_start[a + 1] - A.row_start[a] == 1 && A.column[A.row_start[a]] == static_cast<int>(a) &&
-         A.value[A.row_start[a]] == 1.0;
+  return A.row_start[a + 1] - A.row_start[a] == 1 &&
+         A.column[A.row_start[a]] == static_cast<int>(a) && A.value[A.row_start[a]] == 1.0;
 }
 
 struct AtRest {
-  std::vector<Vec2> predicted;          // v~ = dt g on every particle, as after the prediction at rest
+  std::vector<Vec2> predicted;  // v~ = dt g on every particle, as after the prediction at rest
   std::vector<Vec2> previous_gradient;  // G{p^n} = rho g, the hydrostatic gradient
   std::vector<double> hydrostatic;      // p = rho |g| (level - y)
 };
@@ -67,7 +70,8 @@ AtRest at_rest(const UsawDiscretisation2D& d, double level) {
   AtRest s;
   s.predicted.assign(p.size(), kDt * kGravity);
   s.previous_gradient.assign(p.size(), kRho * kGravity);
-  for (std::size_t a = 0; a < p.size(); ++a) s.hydrostatic.push_back(kRho * kGravity.norm() * (level - p.position[a].y()));
+  for (std::size_t a = 0; a < p.size(); ++a)
+    s.hydrostatic.push_back(kRho * kGravity.norm() * (level - p.position[a].y()));
   return s;
 }
 
@@ -78,7 +82,8 @@ double worst_hydrostatic_residual(UsawDiscretisation2D& d, double level, bool co
   options.consistent_laplacian = consistent;
   const AtRest s = at_rest(d, level);
   PressurePoissonSystem system;
-  assemble_pressure_poisson_2d(d, openings, options, kRho, kDt, 0.05, s.predicted, s.previous_gradient, system);
+  assemble_pressure_poisson_2d(d, openings, options, kRho, kDt, 0.05, s.predicted,
+                               s.previous_gradient, system);
   double worst = 0.0;
   for (std::size_t a = 0; a < d.particles.size(); ++a) {
     if (system.known_pressure[a]) continue;
@@ -100,29 +105,34 @@ TEST(PpeAssembly2D, HydrostaticPressureSolvesEveryAssembledRowWithTheConsistentL
   EXPECT_GT(worst_hydrostatic_residual(d, level, false), 1e-2);
 }
 
-TEST(PpeAssembly2D, RowsAreMinusTheUsawPairLaplacianAndMinusItsLatticeMomentTimesTheLaplacianInTheBulk) {
+TEST(PpeAssembly2D,
+     RowsAreMinusTheUsawPairLaplacianAndMinusItsLatticeMomentTimesTheLaplacianInTheBulk) {
   const double level = 0.6, dr = 0.025;
   auto d = box(dr, level);
   mark_top_row(d, dr);
   const OpenBoundaries2D openings(d, kRho, kGravity, dr);
   const AtRest s = at_rest(d, level);
   PressurePoissonSystem system;
-  assemble_pressure_poisson_2d(d, openings, PressureOptions{}, kRho, kDt, dr, s.predicted, s.previous_gradient, system);
+  assemble_pressure_poisson_2d(d, openings, PressureOptions{}, kRho, kDt, dr, s.predicted,
+                               s.previous_gradient, system);
   const auto& p = d.particles;
   // Whole lattice within the support 2h = 4 dr: no wall, and below it the free surface at level.
   const auto bulk = [&](std::size_t a) {
-    return p.kind[a] == ParticleKind::free && d.segment_pairs.of(a).empty() && p.position[a].y() < level - 4.5 * dr;
+    return p.kind[a] == ParticleKind::free && d.segment_pairs.of(a).empty() &&
+           p.position[a].y() < level - 4.5 * dr;
   };
   // phi = 0.7 x^2 - 0.3 x y + 1.1 y^2 + 0.2 x: Laplacian 2 (0.7 + 1.1) = 3.6.
   std::vector<double> phi;
-  for (const Vec2& x : p.position) phi.push_back(0.7 * x.x() * x.x() - 0.3 * x.x() * x.y() + 1.1 * x.y() * x.y() + 0.2 * x.x());
+  for (const Vec2& x : p.position)
+    phi.push_back(0.7 * x.x() * x.x() - 0.3 * x.x() * x.y() + 1.1 * x.y() * x.y() + 0.2 * x.x());
   const auto view = d.view();
   int n_rows = 0, n_bulk = 0;
   for (std::size_t a = 0; a < p.size(); ++a) {
     if (system.known_pressure[a]) continue;
     ++n_rows;
     const auto [Aphi, scale] = row_times(system.matrix, phi, a);
-    EXPECT_NEAR(Aphi, (-laplacian_pairs<2, double>(view, {}, phi, a)), 1e-12 * scale) << "row " << a;
+    EXPECT_NEAR(Aphi, (-laplacian_pairs<2, double>(view, {}, phi, a)), 1e-12 * scale)
+        << "row " << a;
     if (!bulk(a)) continue;
     // In the bulk the odd lattice sums vanish and the even ones give m Laplacian, with the lattice
     // moment m = -(1/2) sum_b V_b w'(r_ab) r_ab (1 as h/dr grows).
@@ -147,7 +157,8 @@ TEST(PpeAssembly2D, FreeSurfaceRowsArePZeroAndAClosedBoxPinsOneRow) {
     const OpenBoundaries2D openings(d, kRho, kGravity, dr);
     const AtRest s = at_rest(d, level);
     PressurePoissonSystem system;
-    assemble_pressure_poisson_2d(d, openings, PressureOptions{}, kRho, kDt, dr, s.predicted, s.previous_gradient, system);
+    assemble_pressure_poisson_2d(d, openings, PressureOptions{}, kRho, kDt, dr, s.predicted,
+                                 s.previous_gradient, system);
     EXPECT_FALSE(system.pinned_row.has_value());
     int n_surface = 0;
     for (std::size_t a = 0; a < d.particles.size(); ++a) {
@@ -164,7 +175,8 @@ TEST(PpeAssembly2D, FreeSurfaceRowsArePZeroAndAClosedBoxPinsOneRow) {
     const OpenBoundaries2D openings(d, kRho, kGravity, dr);
     const AtRest s = at_rest(d, 1.0);
     PressurePoissonSystem system;
-    assemble_pressure_poisson_2d(d, openings, PressureOptions{}, kRho, kDt, dr, s.predicted, s.previous_gradient, system);
+    assemble_pressure_poisson_2d(d, openings, PressureOptions{}, kRho, kDt, dr, s.predicted,
+                                 s.previous_gradient, system);
     ASSERT_TRUE(system.pinned_row.has_value());
     const std::size_t pinned = *system.pinned_row;
     EXPECT_TRUE(identity_row(system.matrix, pinned));

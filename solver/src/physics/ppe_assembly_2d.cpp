@@ -29,9 +29,9 @@ void remove_incompatible_mean(const Particles<2>& p, std::vector<double>& rhs) {
 
 }  // namespace
 
-void assemble_pressure_poisson_2d(const UsawDiscretisation2D& disc, const OpenBoundaries2D& openings,
-                                  const PressureOptions& options, double rho, double dt, double dr,
-                                  std::span<const Vec2> predicted,
+void assemble_pressure_poisson_2d(const UsawDiscretisation2D& disc,
+                                  const OpenBoundaries2D& openings, const PressureOptions& options,
+                                  double rho, double dt, double dr, std::span<const Vec2> predicted,
                                   std::span<const Vec2> previous_gradient,
                                   PressurePoissonSystem& system) {
   const auto& p = disc.particles;
@@ -42,17 +42,22 @@ void assemble_pressure_poisson_2d(const UsawDiscretisation2D& disc, const OpenBo
   std::vector<double> dpdn_s(mesh.n_segments());
   for (std::size_t s = 0; s < mesh.n_segments(); ++s) {
     const auto [v0, v1] = mesh.segment_vertices[s];
-    v_s[s] = 0.5 * (predicted[disc.particle_of_vertex[v0]] + predicted[disc.particle_of_vertex[v1]]);
-    // eq. (14) on walls (v_wall = 0); (dp/dn)_s = 0 on velocity openings (eq. 19); pressure openings
-    // enter the matrix below (eq. 28)
-    dpdn_s[s] = mesh.segment_kind[s] == BoundaryKind::wall ? rho / dt * v_s[s].dot(mesh.segment_normal[s]) : 0.0;
+    v_s[s] =
+        0.5 * (predicted[disc.particle_of_vertex[v0]] + predicted[disc.particle_of_vertex[v1]]);
+    // eq. (14) on walls (v_wall = 0); (dp/dn)_s = 0 on velocity openings (eq. 19); pressure
+    // openings enter the matrix below (eq. 28)
+    dpdn_s[s] = mesh.segment_kind[s] == BoundaryKind::wall
+                    ? rho / dt * v_s[s].dot(mesh.segment_normal[s])
+                    : 0.0;
     if (mesh.segment_kind[s] == BoundaryKind::velocity && options.inflow_neumann) {
       const auto imposed = [&](int v) {
-        const auto a = static_cast<std::size_t>(disc.particle_of_vertex[static_cast<std::size_t>(v)]);
+        const auto a =
+            static_cast<std::size_t>(disc.particle_of_vertex[static_cast<std::size_t>(v)]);
         return openings.is_open_vertex(a) ? openings.vertex_velocity(a) : Vec2(Vec2::Zero());
       };
       const Vec2 u_s = 0.5 * (imposed(v0) + imposed(v1));
-      dpdn_s[s] = rho / dt * (v_s[s] - u_s).dot(mesh.segment_normal[s]);  // eq. (14) with v_wall = u_s
+      dpdn_s[s] =
+          rho / dt * (v_s[s] - u_s).dot(mesh.segment_normal[s]);  // eq. (14) with v_wall = u_s
     }
   }
   // Rows with a known pressure: free surface (p = 0) and open vertices (eq. 29: their rows removed,
@@ -60,16 +65,21 @@ void assemble_pressure_poisson_2d(const UsawDiscretisation2D& disc, const OpenBo
   std::vector<char>& known = system.known_pressure;
   known.assign(n_rows, 0);
   const auto velocity_vertex = [&](std::size_t a) {
-    return openings.is_open_vertex(a) && disc.mesh.vertex_kind[static_cast<std::size_t>(p.vertex_id[a])] == BoundaryKind::velocity;
+    return openings.is_open_vertex(a) &&
+           disc.mesh.vertex_kind[static_cast<std::size_t>(p.vertex_id[a])] ==
+               BoundaryKind::velocity;
   };
   // With the inflow through the Neumann condition a velocity-opening vertex keeps its PPE row, as a
   // wall vertex does, so that its pressure carries that condition into the correction step;
   // otherwise its row is the Shepard mean of eq. (20).
-  const auto shepard_row = [&](std::size_t a) { return velocity_vertex(a) && !options.inflow_neumann; };
+  const auto shepard_row = [&](std::size_t a) {
+    return velocity_vertex(a) && !options.inflow_neumann;
+  };
   for (std::size_t a = 0; a < n_rows; ++a) {
     // a dry velocity-opening vertex (above a solitary wave) has no fluid to carry a Neumann
     // condition: p = 0, as at a free surface
-    known[a] = p.free_surface[a] || (openings.is_open_vertex(a) && (!velocity_vertex(a) || openings.is_dry(a)));
+    known[a] = p.free_surface[a] ||
+               (openings.is_open_vertex(a) && (!velocity_vertex(a) || openings.is_dry(a)));
   }
   bool any_dirichlet = false;
   for (auto f : known) any_dirichlet = any_dirichlet || f;
@@ -80,10 +90,12 @@ void assemble_pressure_poisson_2d(const UsawDiscretisation2D& disc, const OpenBo
   A.row_start.assign(n_rows + 1, 0);
   for (std::size_t a = 0; a < n_rows; ++a) {
     const bool dirichlet = known[a] || pinned(a);
-    std::int64_t entries = dirichlet ? 0 : static_cast<std::int64_t>(disc.particle_pairs.of(a).size());
+    std::int64_t entries =
+        dirichlet ? 0 : static_cast<std::int64_t>(disc.particle_pairs.of(a).size());
     if (!dirichlet && shepard_row(a)) {
       entries = 0;
-      for (const int b : disc.particle_pairs.of(a)) entries += is_free(p, static_cast<std::size_t>(b));
+      for (const int b : disc.particle_pairs.of(a))
+        entries += is_free(p, static_cast<std::size_t>(b));
     }
     A.row_start[a + 1] = A.row_start[a] + 1 + entries;
   }
@@ -112,11 +124,13 @@ void assemble_pressure_poisson_2d(const UsawDiscretisation2D& disc, const OpenBo
       double weight = 0.0;
       for (const int b : neighbours) {
         if (!is_free(p, static_cast<std::size_t>(b))) continue;
-        const double w = p.volume[b] * disc.kernel.w(view.r_ab(a, static_cast<std::size_t>(b)).norm());
+        const double w =
+            p.volume[b] * disc.kernel.w(view.r_ab(a, static_cast<std::size_t>(b)).norm());
         row.emplace_back(b, -w);
         weight += w;
       }
-      for (auto& [col, val] : row) val /= weight > 0.0 ? weight : 1.0;  // no fluid beside it: p_v = 0
+      for (auto& [col, val] : row)
+        val /= weight > 0.0 ? weight : 1.0;  // no fluid beside it: p_v = 0
       row.emplace_back(static_cast<int>(a), 1.0);
       std::sort(row.begin(), row.end());
       for (const auto& [col, val] : row) {
@@ -137,7 +151,8 @@ void assemble_pressure_poisson_2d(const UsawDiscretisation2D& disc, const OpenBo
     thread_local std::vector<std::pair<int, double>> row;  // reused: no allocation per particle
     row.clear();
     double diagonal = 0.0;
-    Vec2 deficit = Vec2::Zero();  // d_a of concentration_deficit, from the same loop: V_b grad w_ab = V_b (w'/r) r_ab
+    Vec2 deficit = Vec2::Zero();  // d_a of concentration_deficit, from the same loop: V_b grad w_ab
+                                  // = V_b (w'/r) r_ab
     for (const int b : neighbours) {
       const Vec2 r = view.r_ab(a, static_cast<std::size_t>(b));
       const double v_w = p.volume[b] * disc.kernel.dw_over_r(r.norm());
@@ -146,7 +161,8 @@ void assemble_pressure_poisson_2d(const UsawDiscretisation2D& disc, const OpenBo
       diagonal -= 2.0 * v_w;
       row.emplace_back(b, 2.0 * v_w);
     }
-    // Pressure openings, eq. (28): (dp/dn)_s = (p_a - p_s) / dr_as with dr_as = max(r_as . n_s, dr).
+    // Pressure openings, eq. (28): (dp/dn)_s = (p_a - p_s) / dr_as with dr_as = max(r_as . n_s,
+    // dr).
     double opening_rhs = 0.0;
     const auto segments = disc.segment_pairs.of(a);
     for (std::size_t j = 0; j < segments.size(); ++j) {
@@ -169,12 +185,14 @@ void assemble_pressure_poisson_2d(const UsawDiscretisation2D& disc, const OpenBo
       }
     }
     const double div = divergence<2>(view, predicted, v_s, a);
-    const double wall = laplacian_boundary<2, double>(view, {}, dpdn_s, a);  // -2 sum (dp/dn)|grad gamma|
+    const double wall =
+        laplacian_boundary<2, double>(view, {}, dpdn_s, a);  // -2 sum (dp/dn)|grad gamma|
     rhs[a] = -p.gamma[a] * rho / dt * div + wall + opening_rhs;
     if (options.consistent_laplacian) {
-      // The pair sum above is 2 c . d_a on a linear field c . r; subtracting 2 G{p^n} . d_a makes the
-      // row exact for it (with the gradient of the step before: it is lagged, exact at rest).
-      for (std::size_t j = 0; j < segments.size(); ++j) deficit -= disc.grad_gamma[disc.segment_pairs.offset[a] + j];
+      // The pair sum above is 2 c . d_a on a linear field c . r; subtracting 2 G{p^n} . d_a makes
+      // the row exact for it (with the gradient of the step before: it is lagged, exact at rest).
+      for (std::size_t j = 0; j < segments.size(); ++j)
+        deficit -= disc.grad_gamma[disc.segment_pairs.offset[a] + j];
       rhs[a] -= 2.0 * previous_gradient[a].dot(deficit);
     }
   }

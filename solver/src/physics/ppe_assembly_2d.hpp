@@ -33,9 +33,9 @@ struct PressurePoissonSystem {
 
 // predicted: v~ on every particle; previous_gradient: G{p^n} on every particle, read only for the
 // consistent Laplacian. The system's storage is reused from call to call.
-void assemble_pressure_poisson_2d(const UsawDiscretisation2D& disc, const OpenBoundaries2D& openings,
-                                  const PressureOptions& options, double rho, double dt, double dr,
-                                  std::span<const Vec2> predicted,
+void assemble_pressure_poisson_2d(const UsawDiscretisation2D& disc,
+                                  const OpenBoundaries2D& openings, const PressureOptions& options,
+                                  double rho, double dt, double dr, std::span<const Vec2> predicted,
                                   std::span<const Vec2> previous_gradient,
                                   PressurePoissonSystem& system);
 

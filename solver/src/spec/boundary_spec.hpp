@@ -20,7 +20,8 @@ struct OpeningSpec {
   // solitary (eqs 32-33, solitary_wave.hpp): the wave's amplitude A and the still-water depth d at
   // the inlet, measured up (along -g) from its lowest point
   double amplitude = 0.0, depth = 0.0;
-  double speed = 0.0;     // uniform: the normal speed; parabolic: the mean normal speed over the opening
+  // uniform: the normal speed; parabolic: the mean normal speed over the opening
+  double speed = 0.0;
   // A time table of that speed, [t, speed] pairs with increasing t: linear in between, the end
   // values outside (a ramp lets an inflow start without an impulsive pressure). Empty: speed.
   std::vector<Vec2> speed_table;
@@ -52,7 +53,7 @@ struct PolylineSpec {
   std::vector<Vec2> points;
   bool closed = false;
   BoundaryKind kind = BoundaryKind::wall;
-  bool refine = true;  // split each edge into round(L / dr) segments; else edges are segments
+  bool refine = true;   // split each edge into round(L / dr) segments; else edges are segments
   OpeningSpec opening;  // for kind velocity or pressure
 };
 

@@ -33,23 +33,27 @@ struct TimeStepping {
 // skew-adjoint to D). G+ carries 2 p_a d_a / gamma_a with d_a the concentration deficit (see
 // usaw_operators.hpp): the lattice's mismatch next to walls (up to 30 % of grad gamma at h/dr = 2)
 // and, at a free surface, half the kernel; still water then does not stay still
-// (verification/hydrostatic_tank/README.md). G- (eq. 9) drops the p_a term but keeps the first-moment
-// error; G- renormalised by its first moment is exact for linear fields, so the hydrostatic state
-// is an equilibrium of the discrete scheme. It is the default; G+ and G- stay selectable.
+// (verification/hydrostatic_tank/README.md). G- (eq. 9) drops the p_a term but keeps the
+// first-moment error; G- renormalised by its first moment is exact for linear fields, so the
+// hydrostatic state is an equilibrium of the discrete scheme. It is the default; G+ and G- stay
+// selectable.
 enum class PressureGradient { plus, minus, renormalised };
 
 struct PressureOptions {
   LinearSolverOptions solver;
   PressureGradient gradient = PressureGradient::renormalised;
-  double free_surface_threshold = 1.5;  // position divergence below which p = 0 (2-D: 2 in the bulk)
-  // Adds -2 G{p^n}_a . d_a / gamma_a to the Laplacian of eq. (27), with the pressure gradient of the
-  // previous step: the PPE is then exact for linear pressure fields next to walls and free surfaces.
+  // The position divergence below which p = 0 (2-D: 2 in the bulk).
+  double free_surface_threshold = 1.5;
+  // Adds -2 G{p^n}_a . d_a / gamma_a to the Laplacian of eq. (27), with the pressure gradient of
+  // the previous step: the PPE is then exact for linear pressure fields next to walls and free
+  // surfaces.
   bool consistent_laplacian = true;
   // Velocity openings: the inflow through the Neumann condition of the projection (see
-  // ProjectionStep2D::predict_velocity); false is the seed's (dp/dn)_s = 0 with v~_v = u_v (eq. 19).
+  // ProjectionStep2D::predict_velocity); false is the seed's (dp/dn)_s = 0 with v~_v = u_v
+  // (eq. 19).
   bool inflow_neumann = true;
-  // A vertex particle whose fluid concentration sum_{b free} V_b w_ab / gamma_a is below this is dry:
-  // it and the segments between two dry vertices leave the sums for the step (the wall above a
+  // A vertex particle whose fluid concentration sum_{b free} V_b w_ab / gamma_a is below this is
+  // dry: it and the segments between two dry vertices leave the sums for the step (the wall above a
   // free surface is not a boundary of the fluid). 0 keeps every vertex.
   double dry_vertex_concentration = 0.75;
   bool warm_start = true;
@@ -67,15 +71,15 @@ struct ShiftingOptions {
 };
 
 struct OutputOptions {
-  double interval = 0.1;              // snapshots, probes
-  bool probe_every_step = false;      // probes after every step too: time averages of noisy fields
+  double interval = 0.1;          // snapshots, probes
+  bool probe_every_step = false;  // probes after every step too: time averages of noisy fields
   // > 0: a checkpoint every checkpoint_interval of simulated time (steps land on those times);
   // 0: at the first output time after every checkpoint_wall_time seconds of wall time. Either
   // way one at the end and one on SIGINT / SIGTERM.
   double checkpoint_interval = 0.0;
   double checkpoint_wall_time = 60.0;
   std::vector<std::string> fields = {"velocity", "pressure", "gamma", "kind", "free_surface"};
-  int sort_interval = 20;             // steps between re-sorting particles by cell
+  int sort_interval = 20;  // steps between re-sorting particles by cell
 };
 
 struct ProbeSpec {

@@ -52,7 +52,8 @@ std::string_view preconditioner_name(PreconditionerKind kind) {
   for (const auto& entry : kPreconditioners) {
     if (entry.kind == kind) return entry.name;
   }
-  throw std::invalid_argument("unknown preconditioner kind " + std::to_string(static_cast<int>(kind)));
+  throw std::invalid_argument("unknown preconditioner kind " +
+                              std::to_string(static_cast<int>(kind)));
 }
 
 }  // namespace sluice

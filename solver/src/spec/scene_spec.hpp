@@ -38,7 +38,7 @@ struct Scene {
   Periodicity<2> periodicity;
   std::optional<OperatorCheckSpec> operator_check;
   std::optional<FlowSpec> flow;  // present when the scene has a [time] table
-  std::string resolved_toml;  // the scene with every default filled in
+  std::string resolved_toml;     // the scene with every default filled in
   // What a checkpoint must have been written by: a hash (FNV-1a 64) of each top-level item of
   // the resolved scene, so that a restart names the tables that differ. Left out, because a
   // continued run may change them: title, time.end (to run on), [output] and [[probe]].

@@ -22,6 +22,7 @@
 #include "probes_2d.hpp"
 #include "projection_step_2d.hpp"
 #include "restart_check_2d.hpp"
+#include "run_failure.hpp"
 #include "run_summary.hpp"
 #include "snapshot_writer.hpp"
 #include "usaw_discretisation_2d.hpp"

@@ -23,7 +23,6 @@
 
 #include <memory>
 #include <span>
-#include <stdexcept>
 #include <string>
 
 #include "energy_budget.hpp"
@@ -31,16 +30,10 @@
 #include "linear_solver.hpp"
 #include "open_boundaries_2d.hpp"
 #include "ppe_assembly_2d.hpp"
+#include "run_failure.hpp"
 #include "usaw_discretisation_2d.hpp"
 
 namespace sluice {
-
-// A failure during a run (PPE divergence, NaN, a particle leaving the domain): the run stops,
-// keeping what it has written.
-class RunFailure : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 struct StageSeconds {
   double neighbours = 0.0;

@@ -1,7 +1,8 @@
 """Discovery and strict loading of V&V cases.
 
 A case is a folder under verification/ or validation/ holding case.toml (its claim and its
-expectations, as data) and evaluate.py (which turns runs into checks). Adding a case means adding
+expectations, as data: the [[expect]] tables of expect.py) and evaluate.py (which turns runs into
+measured quantities; the harness judges them). Adding a case means adding
 a folder; the harness never changes. A case file with an unknown key, a missing scene, a missing
 evaluator or a reference file without a source header is reported as a broken case, and the rest
 of the suite still runs.
@@ -26,12 +27,15 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any
 
+from .expect import ExpectError, validate as validate_expect
+
 TIERS = ("quick", "nightly", "release")
 TIER_BUDGET_S = {"quick": 600.0, "nightly": 7200.0, "release": 28800.0}  # on the 2-core CI machine
 CASE_KEYS = {"name", "kind", "claim", "scenes"}
 OPTIONAL_CASE_KEYS = {"references"}
 KINDS = {"verification", "validation"}
 HARNESS_TABLES = {"speed_accuracy": {"target_error", "why"}, "drift": {"band", "bands"}}
+EXPECT = "expect"  # [[expect]]: the checks as data (expect.py), unless the evaluator claims the table
 EXPECTED_FAILURES = "expected_failures"  # check name = reason; any check name is a key
 REFERENCE_DIRS = ("reference_data", "../shared/reference_data")
 
@@ -122,5 +126,10 @@ def load_case(folder: Path) -> Case:
     spec.loader.exec_module(module)
     if not hasattr(module, "evaluate") or not hasattr(module, "TABLES"):
         raise CaseError(f"{evaluator_path}: must define evaluate(case, ctx) and TABLES")
-    require_keys(data, {"case", EXPECTED_FAILURES} | set(HARNESS_TABLES) | set(module.TABLES), str(path))
+    require_keys(data, {"case", EXPECT, EXPECTED_FAILURES} | set(HARNESS_TABLES) | set(module.TABLES), str(path))
+    if EXPECT in data and EXPECT not in module.TABLES:
+        try:
+            validate_expect(data[EXPECT], str(path))
+        except ExpectError as e:
+            raise CaseError(str(e)) from e
     return Case(folder, meta["name"], meta["kind"], meta["claim"].strip(), scenes, data, module)

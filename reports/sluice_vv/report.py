@@ -72,6 +72,7 @@ class CaseResult:
     cost: dict = field(default_factory=dict)
     samples: list = field(default_factory=list)  # speed_accuracy.Sample per run, for error vs cost
     drift: dict = field(default_factory=dict)  # the case file's [drift] table
+    measured: dict = field(default_factory=dict)  # quantity -> value, judged by the case's [[expect]]
 
 
 @dataclass(frozen=True)

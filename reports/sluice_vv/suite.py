@@ -1,7 +1,7 @@
 """Runs cases: one folder at a time, a broken or crashing case becoming a failed result, never
 an exception that stops the suite and never a pass. After a case's own evaluation, the harness adds
-what every case with samples gets: error against cost and the Pareto table, and marks the checks
-that its [expected_failures] names."""
+what every case with samples gets: error against cost and the Pareto table; it judges the measured
+quantities by the case's [[expect]] tables and marks the checks that its [expected_failures] names."""
 
 from __future__ import annotations
 
@@ -11,7 +11,8 @@ from pathlib import Path
 from typing import Callable
 
 from . import speed_accuracy
-from .cases import EXPECTED_FAILURES, Case, CaseError, load_case
+from . import expect
+from .cases import EXPECT, EXPECTED_FAILURES, Case, CaseError, load_case
 from .checks import failed
 from .context import Context
 from .report import CaseResult
@@ -25,6 +26,17 @@ def with_speed_accuracy(case: Case, result: CaseResult, figure_dir: Path) -> Cas
     figure = speed_accuracy.figure(result.samples, case.name, figure_dir / "speed_accuracy.png")
     return dataclasses.replace(result, figures=result.figures + [figure],
                                tables=result.tables + speed_accuracy.tables(result.samples, target))
+
+
+def with_expectations(case: Case, result: CaseResult) -> CaseResult:
+    """The checks of the case's [[expect]] tables, judged against result.measured, after the case's
+    own checks (e.g. a failed run). A case whose runs failed measured nothing: its own failed check
+    says why, and the tables are not judged."""
+    if EXPECT not in case.data or EXPECT in case.evaluator.TABLES:
+        return result
+    if not result.measured and result.checks:
+        return result
+    return dataclasses.replace(result, checks=result.checks + expect.judge(case.name, case.data[EXPECT], result.measured))
 
 
 def with_expected_failures(case: Case, result: CaseResult) -> CaseResult:
@@ -51,7 +63,7 @@ def run_case(folder: Path, ctx_for: Callable[[Case], Context]) -> CaseResult:
         ctx = ctx_for(case)
         result = case.evaluator.evaluate(case, ctx)
         if isinstance(result, CaseResult):
-            result = with_speed_accuracy(case, result, ctx.figure_dir)
+            result = with_expectations(case, with_speed_accuracy(case, result, ctx.figure_dir))
     except Exception as e:  # noqa: BLE001 - any crash is a failed case
         detail = "".join(traceback.format_exception_only(type(e), e)).strip()
         return CaseResult(case.name, case.kind, case.claim, [failed(case.name, "evaluate", detail)], [], [], {})

@@ -16,9 +16,11 @@ a Ladder (one number per resolution level), or a dict from a label (e.g. "Re = 1
                                  the local order between the two finest levels) or "fit" (least
                                  squares over the finest fit_levels levels, default all); the detail
                                  gives the other as information
+    min_levels = 3               a Ladder with fewer levels (a lower tier runs fewer) is not judged
+                                 by this table: the tier's levels, like the table, are data
     unit, kind, reason           kind is "derived" (from theory), "acceptance" (from the paper or a
                                  user need) or "guard"; kind and reason are required
-    name = "{at}: profile"       the check's name ({at}, {dr}, {quantity}); default "{quantity}",
+    name = "{at}: profile"       the check's name ({at}, {dr}: the level's, {quantity}); default "{quantity}",
                                  "{at}: {quantity}", with ", dr = {dr}" for level = "every"
     expected_failure = "issue 7" a known failure, reported XFAIL (XPASS, with its warning, when it passes)
 
@@ -36,7 +38,7 @@ from typing import Any, Sequence
 from .checks import Check, Expectation, failed
 from .convergence import ConvergenceError, fit_order, local_orders
 
-KEYS = {"quantity", "at", "level", "op", "bound", "bound_per", "order", "tolerance", "order_from", "fit_levels",
+KEYS = {"quantity", "at", "level", "min_levels", "op", "bound", "bound_per", "order", "tolerance", "order_from", "fit_levels",
         "unit", "kind", "reason", "name", "expected_failure"}
 BAND_KINDS = ("derived", "acceptance", "guard")
 LEVELS = ("finest", "every", "max")
@@ -96,6 +98,8 @@ def validate(tables: Any, where: str) -> list[dict]:
                 raise ExpectError(f"{at}: {err}") from err
             if "level" in e and e["level"] not in LEVELS:
                 raise ExpectError(f"{at}: level = '{e['level']}' must be one of {LEVELS}")
+        if "min_levels" in e and not (isinstance(e["min_levels"], int) and e["min_levels"] >= 2):
+            raise ExpectError(f"{at}: min_levels must be an integer >= 2")
         if "expected_failure" in e and not (isinstance(e["expected_failure"], str) and e["expected_failure"].strip()):
             raise ExpectError(f"{at}: expected_failure needs a reason (a non-empty string)")
     return tables
@@ -121,7 +125,7 @@ def _name(e: dict, label: str | None, dr: float | None, is_order: bool) -> str:
     if "name" in e:
         return e["name"].format(at=label, dr=dr, quantity=e["quantity"])
     head = e["quantity"] + (": order" if is_order else "")
-    prefix = ", ".join(p for p in (label, None if dr is None else f"dr = {dr:g}") if p)
+    prefix = ", ".join(p for p in (label, f"dr = {dr:g}" if e.get("level") == "every" else None) if p)
     return f"{prefix}: {head}" if prefix else head
 
 
@@ -167,7 +171,7 @@ def _levels(e: dict, value: Any) -> list[tuple[float | None, Any]]:
     if not isinstance(value, Ladder) or "level" not in e:
         return [(None, value)]
     if e["level"] == "finest":
-        return [(None, value.values[-1])]
+        return [(value.dr[-1], value.values[-1])]
     if e["level"] == "max":
         return [(None, math.nan if any(math.isnan(v) for v in value.values) else max(value.values))]
     return list(zip(value.dr, value.values))
@@ -177,9 +181,7 @@ def _scale_at(scale: Any, label: str | None, dr: float | None, level: str | None
     if isinstance(scale, dict):
         scale = scale.get(label)
     if isinstance(scale, Ladder):
-        if level == "every":
-            return dict(zip(scale.dr, scale.values)).get(dr)
-        return scale.values[-1] if level == "finest" else None
+        return dict(zip(scale.dr, scale.values)).get(dr) if level in ("every", "finest") else None
     return scale
 
 
@@ -202,6 +204,8 @@ def judge(case: str, tables: Sequence[dict], measured: dict[str, Any]) -> list[C
         detail = f"{e['kind']}: {e['reason'].strip()}"
         made = []
         for label, value in picked:
+            if isinstance(value, Ladder) and len(value.dr) < e.get("min_levels", 0):
+                continue
             if "order" in e:
                 made.append(_order_check(case, e, _name(e, label, None, True), value, detail))
                 continue

@@ -57,8 +57,8 @@ def test_labels_levels_and_a_bound_per_level() -> None:
         ("Re = 100, dr = 0.1: discharge error", "PASS", "<= 0.03"),
         ("Re = 100, dr = 0.05: discharge error", "PASS", "<= 0.015")]
     finest = one(table(quantity="discharge error", at="Re = 100", level="finest", op="<=", bound=0.01,
-                       name="{at}: finest"), measured)
-    assert (finest.name, finest.measured) == ("Re = 100: finest", 0.01)
+                       name="{at}, dr = {dr}: finest"), measured)
+    assert (finest.name, finest.measured) == ("Re = 100, dr = 0.05: finest", 0.01)
     worst = one(table(quantity="discharge error", at="Re = 100", level="max", op="<=", bound=0.01), measured)
     assert (worst.measured, worst.status) == (0.02, "FAIL")
 
@@ -76,6 +76,9 @@ def test_order_is_judged_on_the_finest_pair_one_sided_with_the_fit_as_informatio
     assert superconvergent.status == "PASS" and "superconvergent" in superconvergent.detail
     assert one(e, {"error": Ladder([0.1, 0.05], [1.0, 0.0])}).status == "FAIL"  # an error of exactly zero
     assert one(e, {"error": 0.1}).status == "FAIL"  # one number has no order
+    three = dict(e, min_levels=3)
+    assert judge("c", validate([three], "case.toml"), {"error": Ladder([0.1, 0.05], [1.0, 0.5])}) == []
+    assert one(three, {"error": ladder}).status == "FAIL"
 
 
 @pytest.mark.parametrize("measured, message", [
@@ -111,6 +114,7 @@ def test_two_checks_with_one_name_fail() -> None:
     (table(quantity="x", op="<=", bound=1.0, tolerance=0.1), "belongs to an order check"),
     (table(quantity="x", op="<=", bound=1.0, level="last"), "level = 'last'"),
     (table(quantity="x", op="<=", bound=1.0, expected_failure=""), "needs a reason"),
+    (table(quantity="x", order=1.0, tolerance=0.1, min_levels=1), "min_levels"),
 ])
 def test_a_table_that_cannot_be_judged_is_refused(e: dict, message: str) -> None:
     with pytest.raises(ExpectError, match=message):

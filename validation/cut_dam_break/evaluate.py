@@ -15,22 +15,21 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from sluice_vv.cases import require_keys  # noqa: E402
-from sluice_vv.checks import at_most, failed  # noqa: E402
+from sluice_vv.checks import failed  # noqa: E402
+from sluice_vv.expect import Ladder  # noqa: E402
 from sluice_vv.dam_site import (mean_rate, profile_distance, ritter_dam_site_end, ritter_discharge,  # noqa: E402
                                 surface_height)
 from sluice_vv.report import CaseResult, Figure, Table  # noqa: E402
 from sluice_vv.runner import COST_COLUMNS, RunRequest, cost_cells, total_cost  # noqa: E402
+from sluice_vv.scene import resolved  # noqa: E402
 from sluice_vv.speed_accuracy import sample  # noqa: E402
 
-TABLES = {"ladder", "outlet", "expect"}
-G, D = 9.81, 1.0  # as in cut.toml and noncut.toml: d = 1 m
-EXPECT_KEYS = {"distance_until", "why_distance_until", "discharge_from", "why_discharge_from", "ledger_closure_at_most", "why_ledger"}
-CONDITION_KEYS = {"distance_at_most", "why_distance", "discharge_vs_noncut_at_most", "why_discharge_vs_noncut",
-                  "discharge_vs_ritter_at_most", "why_discharge_vs_ritter"}
+TABLES = {"ladder", "outlet", "window"}
+WINDOW_KEYS = {"distance_until", "why_distance_until", "discharge_from", "why_discharge_from"}
 
 
-def t_plus(t):
-    return np.asarray(t) * math.sqrt(G / D)  # eq. (31) as corrected in shared/seed/NOTES.md
+def t_plus(t, g, d):
+    return np.asarray(t) * math.sqrt(g / d)  # eq. (31) as corrected in shared/seed/NOTES.md
 
 
 def snapshots(folder):
@@ -52,7 +51,7 @@ def outflow_volume(folder, rho):
     return t, out, closure
 
 
-def compare(cut_folder, ref_folder, d, expect):
+def compare(cut_folder, ref_folder, d, window, rho, G, D):  # noqa: N803 - g and the column's d, as in the claim
     """The cut run against the non-cut one at spacing d: free-surface distance over time, the
     dam-site discharges over the window where Ritter holds, the ledger closure."""
     edges = np.arange(0.0, D + 1e-9, 2 * d)
@@ -66,9 +65,9 @@ def compare(cut_folder, ref_folder, d, expect):
         distance_mean.append(mean / D)
         distance_max.append(worst / D)
         ref_volume.append(np.count_nonzero(xb[:, 0] >= 0.0) * d * d)
-    t_from, t_to = expect["discharge_from"] / math.sqrt(G / D), ritter_dam_site_end(D, G)
-    t_cut, out_cut, closure = outflow_volume(cut_folder, 1000.0)
-    judged = t_plus(times) <= expect["distance_until"]
+    t_from, t_to = window["discharge_from"] / math.sqrt(G / D), ritter_dam_site_end(D, G)
+    t_cut, out_cut, closure = outflow_volume(cut_folder, rho)
+    judged = t_plus(times, G, D) <= window["distance_until"]
     return {
         "times": times, "distance_mean": np.array(distance_mean), "distance_max": np.array(distance_max),
         "worst_mean": float(np.max(np.array(distance_mean)[judged])), "worst_max": float(np.max(np.array(distance_max)[judged])),
@@ -80,11 +79,9 @@ def compare(cut_folder, ref_folder, d, expect):
 
 def evaluate(case, ctx) -> CaseResult:
     path = case.folder / "case.toml"
-    expect = case.data["expect"]
+    window = case.data["window"]
     conditions = case.data["outlet"]["conditions"]
-    require_keys(expect, EXPECT_KEYS | set(conditions), f"{path} [expect]", required=EXPECT_KEYS | set(conditions))
-    for c in conditions:
-        require_keys(expect[c], CONDITION_KEYS, f"{path} [expect.{c}]", required=CONDITION_KEYS)
+    require_keys(window, WINDOW_KEYS, f"{path} [window]", required=WINDOW_KEYS)
     ladder = case.data["ladder"]
     require_keys(ladder, {"dr", "h_over_dr", "levels"}, f"{path} [ladder]", required={"dr", "h_over_dr", "levels"})
     name = case.name
@@ -97,29 +94,26 @@ def evaluate(case, ctx) -> CaseResult:
     if bad:
         return CaseResult(name, case.kind, case.claim, [failed(name, "runs", bad[0].cause)])
 
+    scene = resolved(ref_runs[0])
+    rho, G, D = (scene["fluid_properties"]["rho"], -scene["fluid_properties"]["gravity"][1],  # noqa: N806
+                 scene["initial"]["hydrostatic_level"])  # the column's height d, as wide as high
     q_ritter = ritter_discharge(G, D)
-    until = expect["distance_until"]
-    checks, rows, samples = [], [], []
+    until = window["distance_until"]
+    distance = f"mean |h_cut - h_noncut| / d, worst for t+ <= {until:g}"
+    measured = {q: {} for q in (distance, "|Q_cut / Q_noncut - 1|", "|Q_cut / Q_Ritter - 1|", "mass ledger closure")}
+    rows, samples = [], []
     fig, (ax_s, ax_d, ax_q) = plt.subplots(1, 3, figsize=(16, 4.5))
     for ci, c in enumerate(conditions):
-        bounds = expect[c]
+        per_level = []
         for i, (d, cut, ref) in enumerate(zip(levels, cut_runs[c], ref_runs)):
-            m = compare(cut.folder, ref.folder, d, expect)
+            m = compare(cut.folder, ref.folder, d, window, rho, G, D)
             vs_ref, vs_ritter = m["q_cut"] / m["q_ref"] - 1.0, m["q_cut"] / q_ritter - 1.0
+            per_level.append((m["worst_mean"], abs(vs_ref), abs(vs_ritter), m["closure"]))
             label = f"{c}, dr = {d}"
-            if i == len(levels) - 1:
-                checks.append(at_most(name, f"{label}: mean |h_cut - h_noncut| / d, worst for t+ <= {until:g}", m["worst_mean"],
-                                      bounds["distance_at_most"], bounds["why_distance"]))
-                checks.append(at_most(name, f"{label}: |Q_cut / Q_noncut - 1|", abs(vs_ref), bounds["discharge_vs_noncut_at_most"],
-                                      bounds["why_discharge_vs_noncut"]))
-                checks.append(at_most(name, f"{label}: |Q_cut / Q_Ritter - 1|", abs(vs_ritter), bounds["discharge_vs_ritter_at_most"],
-                                      bounds["why_discharge_vs_ritter"]))
-            checks.append(at_most(name, f"{label}: mass ledger closure", m["closure"], expect["ledger_closure_at_most"],
-                                  expect["why_ledger"]))
             rows.append([c, d, int(cut.summary["n_particles"]), int(cut.summary["n_steps"]), m["worst_mean"], m["worst_max"],
                          m["q_cut"] / q_ritter, m["q_ref"] / q_ritter, vs_ref, m["closure"]] + cost_cells(cut))
             samples.append(sample(cut, {"outlet": c, "dr": d}, m["worst_mean"], "free-surface distance / d"))
-            tp = t_plus(m["times"])
+            tp = t_plus(m["times"], G, D)
             style = "-" if i == len(levels) - 1 else ":"
             ax_d.plot(tp, m["distance_mean"], ls=style, color=f"C{ci}", label=f"{label}")
             out_at_snapshots = np.interp(m["times"], m["t_cut"], m["out_cut"])  # per step it is the particles' count
@@ -139,6 +133,8 @@ def evaluate(case, ctx) -> CaseResult:
                         xb = b[j][1]
                         ax_s.plot(centres, surface_height(xb[xb[:, 0] >= 0], edges, d) / D, color="k", ls="--", lw=0.8,
                                   label="non-cut, t+ = 0.5, 1, 1.5, 2" if k == 0 else None)
+        for quantity, values in zip(measured, zip(*per_level)):
+            measured[quantity][c] = Ladder(levels, values)
     ax_s.axhline(4.0 / 9.0, color="k", lw=0.6, ls=":", label="Ritter's dam-site depth 4d/9")
     ax_s.set_xlabel("x / d")
     ax_s.set_ylabel("free surface h / d")
@@ -148,7 +144,7 @@ def evaluate(case, ctx) -> CaseResult:
     ax_d.set_ylabel("mean |h_cut - h_noncut| / d over 0 < x < d")
     ax_d.legend(fontsize=7)
     ax_q.axhline(1.0, color="k", lw=0.8, ls="-.", label="Ritter (8/27) sqrt(g) d^1.5")
-    for t in (expect["discharge_from"], float(t_plus(ritter_dam_site_end(D, G)))):
+    for t in (window["discharge_from"], float(t_plus(ritter_dam_site_end(D, G), G, D))):
         ax_q.axvline(t, color="k", lw=0.6, ls=":")
     ax_q.set_ylim(0.0, 2.0)
     ax_q.set_xlabel("t+")
@@ -158,12 +154,12 @@ def evaluate(case, ctx) -> CaseResult:
     fig_path = ctx.figure_dir / "cut_dam_break.png"
     fig.savefig(fig_path, dpi=110)
     plt.close(fig)
-    t_end = float(t_plus(ritter_dam_site_end(D, G)))
-    table = Table(f"levels (distances: worst over t+ <= {until:g}; discharges: mean over {expect['discharge_from']:g} <= t+ <= "
+    t_end = float(t_plus(ritter_dam_site_end(D, G), G, D))
+    table = Table(f"levels (distances: worst over t+ <= {until:g}; discharges: mean over {window['discharge_from']:g} <= t+ <= "
                   f"{t_end:.2f}, where Ritter holds at the dam site)",
                   ["outlet", "dr", "particles", "steps", "worst mean distance / d", "worst max distance / d", "Q_cut / Q_Ritter",
                    "Q_noncut / Q_Ritter", "Q_cut / Q_noncut - 1", "ledger closure"] + COST_COLUMNS, rows)
     runs = ref_runs + [r for rs in cut_runs.values() for r in rs]
-    return CaseResult(name, case.kind, case.claim, checks,
+    return CaseResult(name, case.kind, case.claim, [],
                       [Figure("free surfaces (cut in colour, non-cut dashed), their distance, dam-site discharge", fig_path)],
-                      [table], total_cost(runs), samples)
+                      [table], total_cost(runs), samples, measured=measured)

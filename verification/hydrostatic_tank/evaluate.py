@@ -1,5 +1,5 @@
 """Evaluation of the hydrostatic tank: pressure against rho g (d - z) at the end and the spurious
-velocity over the run, over a resolution ladder."""
+velocity over the run, over a resolution ladder; case.toml judges them."""
 
 from __future__ import annotations
 
@@ -12,17 +12,16 @@ import h5py  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from sluice_vv.cases import require_keys  # noqa: E402
-from sluice_vv.checks import at_most  # noqa: E402
 from sluice_vv.convergence import local_orders  # noqa: E402
-from sluice_vv.ladder import order_check, run_ladder  # noqa: E402
+from sluice_vv.expect import Ladder  # noqa: E402
+from sluice_vv.ladder import run_ladder  # noqa: E402
 from sluice_vv.plots import convergence  # noqa: E402
 from sluice_vv.report import CaseResult, Figure, Table  # noqa: E402
 from sluice_vv.runner import COST_COLUMNS, cost_cells, total_cost  # noqa: E402
+from sluice_vv.scene import resolved  # noqa: E402
 from sluice_vv.speed_accuracy import sample  # noqa: E402
 
-TABLES = {"ladder", "expect"}
-RHO, G, DEPTH = 1000.0, 9.81, 0.5  # as in tank.toml
+TABLES = {"ladder"}
 LATE = 1.0  # s: the spurious speed is judged over the last second
 
 
@@ -39,43 +38,37 @@ def speed_history(folder):
 
 
 def evaluate(case, ctx) -> CaseResult:
-    path = case.folder / "case.toml"
-    expect = case.data["expect"]
-    require_keys(expect, {"pressure_order_at_least", "why_pressure_order", "pressure_error_at_most", "why_pressure_error",
-                          "speed_at_most", "why_speed", "speed_bounded_at_most", "why_speed_bounded"}, f"{path} [expect]")
-    name = case.name
     dr, runs, failure = run_ladder(case, ctx)
     if failure:
         return failure
-    wave_speed = np.sqrt(G * DEPTH)
+    scene = resolved(runs[0])
+    rho, g = scene["fluid_properties"]["rho"], -scene["fluid_properties"]["gravity"][1]
+    depth = scene["initial"]["hydrostatic_level"]
+    wave_speed = np.sqrt(g * depth)
     p_errors, late, whole, rows = [], [], [], []
     fig, (ax_p, ax_u, ax_e) = plt.subplots(1, 3, figsize=(14, 4))
     for d, r in zip(dr, runs):
         x, p, kind, surface = last_snapshot(r.folder)
         inner = (kind == 0) & (surface == 0)
-        exact = RHO * G * (DEPTH - x[inner, 1])
-        p_errors.append(float(np.sqrt(np.mean((p[inner] - exact) ** 2)) / (RHO * G * DEPTH)))
+        exact = rho * g * (depth - x[inner, 1])
+        p_errors.append(float(np.sqrt(np.mean((p[inner] - exact) ** 2)) / (rho * g * depth)))
         t, speed = speed_history(r.folder)
         late.append(float(speed[t >= t[-1] - LATE].max() / wave_speed))
         whole.append(float(speed.max() / wave_speed))
         rows.append([d, int(r.summary["n_particles"]), int(r.summary["n_steps"]), p_errors[-1], late[-1], whole[-1]]
                     + cost_cells(r))
-        ax_p.plot(p[inner] / (RHO * G * DEPTH), x[inner, 1] / DEPTH, ".", ms=2, label=f"dr = {d}")
+        ax_p.plot(p[inner] / (rho * g * depth), x[inner, 1] / depth, ".", ms=2, label=f"dr = {d}")
         ax_u.semilogy(t, speed / wave_speed, lw=1, label=f"dr = {d}")
     zz = np.linspace(0, 1, 11)
     ax_p.plot(1 - zz, zz, "k-", lw=1, label="rho g (d - z)")
     ax_p.set_xlabel("p / (rho g d)")
     ax_p.set_ylabel("z / d")
     ax_p.legend(fontsize=8)
-    ax_u.axhline(expect["speed_at_most"], color="k", ls="--", lw=1, label="bound (finest, last second)")
+    bound = next(e["bound"] for e in case.data["expect"] if e["quantity"] == "spurious speed, last second")
+    ax_u.axhline(bound, color="k", ls="--", lw=1, label="bound (finest, last second)")
     ax_u.set_xlabel("t (s)")
     ax_u.set_ylabel("max |u| / sqrt(g d)")
     ax_u.legend(fontsize=8)
-    checks = [order_check(name, "pressure", dr, p_errors, expect["pressure_order_at_least"], expect["why_pressure_order"])]
-    checks.append(at_most(name, "pressure: finest error", p_errors[-1], expect["pressure_error_at_most"], expect["why_pressure_error"]))
-    checks.append(at_most(name, "spurious speed, last second, finest", late[-1], expect["speed_at_most"], expect["why_speed"]))
-    checks.append(at_most(name, "spurious speed, whole run, worst level", max(whole), expect["speed_bounded_at_most"],
-                          expect["why_speed_bounded"]))
     convergence(ax_e, dr, p_errors, "pressure rel. L2 error", slope=1.0)
     ax_e.set_xlabel("dr (m)")
     fig.tight_layout()
@@ -89,5 +82,8 @@ def evaluate(case, ctx) -> CaseResult:
                     ["dr", "particles", "steps", "p rel. L2 error", "local order", "late max |u| / sqrt(gd)",
                      "max |u| / sqrt(gd)"] + COST_COLUMNS, rows)]
     samples = [sample(r, {"dr": d}, e, "pressure rel. L2 error") for d, r, e in zip(dr, runs, p_errors)]
-    return CaseResult(name, case.kind, case.claim, checks, [Figure("pressure profile, spurious speed, error ladder", fig_path)],
-                      tables, total_cost(runs), samples)
+    measured = {"pressure": Ladder(dr, p_errors), "spurious speed, last second": Ladder(dr, late),
+                "spurious speed, whole run": Ladder(dr, whole)}
+    return CaseResult(case.name, case.kind, case.claim, [],
+                      [Figure("pressure profile, spurious speed, error ladder", fig_path)],
+                      tables, total_cost(runs), samples, measured=measured)

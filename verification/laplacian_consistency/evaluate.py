@@ -1,5 +1,5 @@
 """Evaluation of the Laplacian consistency case: relative errors of L, D, G+ and G- in the bulk and
-in the wall layer over two resolution ladders, fitted orders, and the checks declared in case.toml.
+in the wall layer over two resolution ladders, and their local orders; case.toml judges them.
 """
 
 from __future__ import annotations
@@ -13,17 +13,17 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from sluice_vv.cases import CaseError, require_keys  # noqa: E402
-from sluice_vv.checks import at_least, at_most, failed  # noqa: E402
+from sluice_vv.checks import failed  # noqa: E402
 from sluice_vv.convergence import ConvergenceError, fit_order, local_orders  # noqa: E402
+from sluice_vv.expect import Ladder  # noqa: E402
 from sluice_vv.report import CaseResult, Figure, Table  # noqa: E402
 from sluice_vv.runner import COST_COLUMNS, RunRequest, cost_cells, total_cost  # noqa: E402
 from sluice_vv.speed_accuracy import sample  # noqa: E402
 
-TABLES = {"ladder", "expect"}
+TABLES = {"ladder"}
 OPERATORS = ("L", "D", "G+", "G-")
 REGIONS = ("bulk", "wall")
 LADDER_KEYS = {"name", "dr", "h_over_dr", "levels"}
-EXPECT_KEYS = {"ladder", "region", "operators", "order_at_least", "fit_levels", "error_at_most", "why"}
 
 
 def relative_errors(csv_path, h: float) -> dict[tuple[str, str], float]:
@@ -48,18 +48,10 @@ def relative_errors(csv_path, h: float) -> dict[tuple[str, str], float]:
 
 def validate(case) -> None:
     path = case.folder / "case.toml"
-    names = set()
     for i, ladder in enumerate(case.data.get("ladder", [])):
         require_keys(ladder, LADDER_KEYS, f"{path} [[ladder]] {i}", required=LADDER_KEYS)
         if len(ladder["dr"]) != len(ladder["h_over_dr"]):
             raise CaseError(f"{path} [[ladder]] {ladder['name']}: dr and h_over_dr differ in length")
-        names.add(ladder["name"])
-    for i, e in enumerate(case.data.get("expect", [])):
-        require_keys(e, EXPECT_KEYS, f"{path} [[expect]] {i}", required={"ladder", "region", "operators", "why"})
-        if e["ladder"] not in names:
-            raise CaseError(f"{path} [[expect]] {i}: ladder '{e['ladder']}' is not defined")
-        if e["region"] not in REGIONS or not set(e["operators"]) <= set(OPERATORS):
-            raise CaseError(f"{path} [[expect]] {i}: region or operators not among {REGIONS} / {OPERATORS}")
 
 
 def plot_ladder(ctx, scene: str, ladder: str, dr, errors) -> Figure:
@@ -91,7 +83,7 @@ def plot_ladder(ctx, scene: str, ladder: str, dr, errors) -> Figure:
 def evaluate(case, ctx) -> CaseResult:
     validate(case)
     name = case.name
-    checks, figures, tables, samples, all_runs = [], [], [], [], []
+    checks, figures, tables, samples, all_runs, measured = [], [], [], [], [], {}
     for scene in case.scenes:
         for ladder in case.data["ladder"]:
             n = ladder["levels"][ctx.tier]
@@ -123,21 +115,9 @@ def evaluate(case, ctx) -> CaseResult:
                 for op in OPERATORS:
                     e = [lvl[(op, reg)] for lvl in errors]
                     order_rows.append([f"{op} {reg}"] + local_orders(dr, e))
+                    measured.setdefault("relative L2 error", {})[f"{tag}:{op}:{reg}"] = Ladder(dr, e)
             tables.append(Table(f"{tag}: local orders between consecutive levels",
                                 ["operator region"] + [f"{dr[i]}->{dr[i + 1]}" for i in range(len(dr) - 1)],
                                 order_rows))
-            for e in case.data["expect"]:
-                if e["ladder"] != ladder["name"]:
-                    continue
-                for op in e["operators"]:
-                    series = [lvl[(op, e["region"])] for lvl in errors]
-                    label = f"{tag}:{op}:{e['region']}"
-                    if "order_at_least" in e:
-                        try:
-                            fit = fit_order(dr, series, n_finest=e.get("fit_levels", len(dr)))
-                            checks.append(at_least(name, f"{label}:order", fit.order, e["order_at_least"], e["why"]))
-                        except ConvergenceError as err:
-                            checks.append(failed(name, f"{label}:order", str(err)))
-                    if "error_at_most" in e:
-                        checks.append(at_most(name, f"{label}:finest error", series[-1], e["error_at_most"], e["why"]))
-    return CaseResult(name, case.kind, case.claim, checks, figures, tables, total_cost(all_runs), samples)
+    return CaseResult(name, case.kind, case.claim, checks, figures, tables, total_cost(all_runs), samples,
+                      measured=measured)

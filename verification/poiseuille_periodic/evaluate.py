@@ -1,5 +1,5 @@
-"""Evaluation of the periodic Poiseuille case: relative L2 error of the steady velocity profile
-over a resolution ladder, its fitted order, and the transverse velocity, from the last snapshot."""
+"""Evaluation of the periodic Poiseuille case: relative L2 error of the steady velocity profile and
+the transverse velocity over a resolution ladder, from the last snapshot; case.toml judges them."""
 
 from __future__ import annotations
 
@@ -10,21 +10,16 @@ import h5py  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from sluice_vv.cases import require_keys  # noqa: E402
-from sluice_vv.checks import at_most  # noqa: E402
 from sluice_vv.convergence import local_orders  # noqa: E402
-from sluice_vv.ladder import order_check, run_ladder  # noqa: E402
-from sluice_vv.report import CaseResult, Figure, Table  # noqa: E402
+from sluice_vv.expect import Ladder  # noqa: E402
+from sluice_vv.ladder import run_ladder  # noqa: E402
 from sluice_vv.plots import convergence  # noqa: E402
+from sluice_vv.report import CaseResult, Figure, Table  # noqa: E402
 from sluice_vv.runner import COST_COLUMNS, cost_cells, total_cost  # noqa: E402
+from sluice_vv.scene import boundary, resolved  # noqa: E402
 from sluice_vv.speed_accuracy import sample  # noqa: E402
 
-TABLES = {"ladder", "expect"}
-G_X, NU, H = 0.8, 0.1, 1.0  # as in channel.toml
-
-
-def exact(y):
-    return G_X / (2.0 * NU) * y * (H - y)
+TABLES = {"ladder"}
 
 
 def last_snapshot(folder):
@@ -34,14 +29,16 @@ def last_snapshot(folder):
 
 
 def evaluate(case, ctx) -> CaseResult:
-    path = case.folder / "case.toml"
-    expect = case.data["expect"]
-    require_keys(expect, {"order_at_least", "why_order", "finest_error_at_most", "why_error",
-                          "transverse_at_most", "why_transverse"}, f"{path} [expect]")
-    name = case.name
     dr, runs, failure = run_ladder(case, ctx)
     if failure:
         return failure
+    scene = resolved(runs[0])
+    g_x, nu = scene["fluid_properties"]["gravity"][0], scene["fluid_properties"]["nu"]
+    width = boundary(scene, "top")[0][1] - boundary(scene, "bottom")[0][1]
+
+    def exact(y):
+        return g_x / (2.0 * nu) * y * (width - y)
+
     errors, transverse, rows = [], [], []
     fig, (ax_profile, ax_error) = plt.subplots(1, 2, figsize=(10, 4))
     for d, r in zip(dr, runs):
@@ -50,18 +47,15 @@ def evaluate(case, ctx) -> CaseResult:
         y, u = x[free, 1], v[free]
         ref = exact(y)
         errors.append(float(np.sqrt(np.sum((u[:, 0] - ref) ** 2) / np.sum(ref**2))))
-        transverse.append(float(np.max(np.abs(u[:, 1])) / exact(0.5 * H)))
+        transverse.append(float(np.max(np.abs(u[:, 1])) / exact(0.5 * width)))
         rows.append([d, int(r.summary["n_particles"]), int(r.summary["n_steps"]), errors[-1], transverse[-1]]
                     + cost_cells(r))
         ax_profile.plot(u[:, 0], y, ".", ms=2, label=f"dr = {d}")
-    yy = np.linspace(0, H, 101)
+    yy = np.linspace(0, width, 101)
     ax_profile.plot(exact(yy), yy, "k-", lw=1, label="analytic")
     ax_profile.set_xlabel("u_x (m/s)")
     ax_profile.set_ylabel("y (m)")
     ax_profile.legend(fontsize=8)
-    checks = [order_check(name, "velocity profile", dr, errors, expect["order_at_least"], expect["why_order"])]
-    checks.append(at_most(name, "velocity profile: finest error", errors[-1], expect["finest_error_at_most"], expect["why_error"]))
-    checks.append(at_most(name, "transverse velocity / u_max", transverse[-1], expect["transverse_at_most"], expect["why_transverse"]))
     convergence(ax_error, dr, errors, "relative L2 error", slope=1.0)
     ax_error.set_xlabel("dr")
     fig.tight_layout()
@@ -75,5 +69,6 @@ def evaluate(case, ctx) -> CaseResult:
                     ["dr", "particles", "steps", "rel. L2 error", "local order", "max |u_y| / u_max"] + COST_COLUMNS,
                     rows)]
     samples = [sample(r, {"dr": d}, e, "rel. L2 error of u_x") for d, r, e in zip(dr, runs, errors)]
-    return CaseResult(name, case.kind, case.claim, checks, [Figure("steady profile and error ladder", fig_path)], tables,
-                      total_cost(runs), samples)
+    measured = {"velocity profile": Ladder(dr, errors), "transverse velocity / u_max": Ladder(dr, transverse)}
+    return CaseResult(case.name, case.kind, case.claim, [], [Figure("steady profile and error ladder", fig_path)],
+                      tables, total_cost(runs), samples, measured=measured)

@@ -16,7 +16,7 @@ from sluice_vv.runner import COST_COLUMNS, RunRequest, cost_cells, total_cost
 from sluice_vv.speed_accuracy import answer, sample
 from sluice_vv.sweep import overrides, tier_values, validate_axis
 
-TABLES = {"sweep", "knob", "expect"}
+TABLES = {"sweep", "knob"}
 N_MODES = 400  # odd sine modes of the start-up series; the n-th decays as exp(-n^2 pi^2 nu t / H^2)
 
 
@@ -64,10 +64,6 @@ def settings_list(case, tier):
 
 
 def evaluate(case, ctx) -> CaseResult:
-    path = case.folder / "case.toml"
-    expect = case.data["expect"]
-    require_keys(expect, {"refinement_ratio_at_most", "why_refinement"}, f"{path} [expect]",
-                 required={"refinement_ratio_at_most", "why_refinement"})
     name, metric = case.name, "rel. L2 error of u_x at t = 2"
     plan = settings_list(case, ctx.tier)
     runs = ctx.runner.run_all([RunRequest("run", case.scenes[0], sets) for _, sets in plan])
@@ -91,7 +87,6 @@ def evaluate(case, ctx) -> CaseResult:
                           f"{detail}; {case.data['speed_accuracy']['why']}"))
     base = [s for s in samples if all(s.settings[k["name"]] == k["base"] for k in case.data["knob"])]
     ratio = base[-1].error / base[0].error if len(base) >= 2 else None
-    checks.append(at_most(name, "refinement at the default knobs: error(finest dr) / error(coarsest dr)", ratio,
-                          expect["refinement_ratio_at_most"], expect["why_refinement"]))
     table = Table("runs", list(plan[0][0].keys()) + ["particles", "steps", metric, "outcome"] + COST_COLUMNS, rows)
-    return CaseResult(name, case.kind, case.claim, checks, [], [table], total_cost(runs), samples)
+    return CaseResult(name, case.kind, case.claim, checks, [], [table], total_cost(runs), samples,
+                      measured={"refinement at the default knobs: error(finest dr) / error(coarsest dr)": ratio})

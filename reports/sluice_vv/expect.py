@@ -134,7 +134,7 @@ def _order_check(case: str, e: dict, name: str, ladder: Any, detail: str) -> Che
         return failed(case, name, f"'{e['quantity']}' is no Ladder: an order needs one value per level")
     try:
         local = local_orders(ladder.dr, ladder.values)
-        fit = fit_order(ladder.dr, ladder.values, n_finest=e.get("fit_levels"))
+        fit = fit_order(ladder.dr, ladder.values, n_finest=min(e.get("fit_levels", len(ladder.dr)), len(ladder.dr)))
     except ConvergenceError as err:
         return failed(case, name, str(err))
     expected = float(e["order"])
@@ -152,8 +152,8 @@ def _order_check(case: str, e: dict, name: str, ladder: Any, detail: str) -> Che
 
 def _bound_check(case: str, e: dict, name: str, value: Any, scale: Any, detail: str) -> Check:
     bound = e["bound"]
-    if scale is not None:
-        if not isinstance(scale, (int, float)):
+    if "bound_per" in e:
+        if not isinstance(scale, (int, float)) or isinstance(scale, bool):
             return failed(case, name, f"bound_per '{e['bound_per']}' has no number for this check")
         bound = [b * scale for b in bound] if isinstance(bound, list) else bound * scale
     if not isinstance(value, (int, float)) or isinstance(value, bool):

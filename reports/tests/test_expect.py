@@ -59,6 +59,8 @@ def test_labels_levels_and_a_bound_per_level() -> None:
     finest = one(table(quantity="discharge error", at="Re = 100", level="finest", op="<=", bound=0.01,
                        name="{at}, dr = {dr}: finest"), measured)
     assert (finest.name, finest.measured) == ("Re = 100, dr = 0.05: finest", 0.01)
+    unscaled = judge("c", validate([dict(e, at="Re = 10", bound_per="dr")], "case.toml"), {**measured, "dr": {"Re = 100": 0.1}})
+    assert all(c.status == "FAIL" and "bound_per 'dr' has no number" in c.detail for c in unscaled)
     worst = one(table(quantity="discharge error", at="Re = 100", level="max", op="<=", bound=0.01), measured)
     assert (worst.measured, worst.status) == (0.02, "FAIL")
 

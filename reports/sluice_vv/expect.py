@@ -1,7 +1,8 @@
 """A case's checks as data: the [[expect]] tables of case.toml, judged against what evaluate.py measured.
 
 evaluate.py only measures: it returns CaseResult.measured, a dict from a quantity's name to a number,
-a Ladder (one number per resolution level), or a dict from a label (e.g. "Re = 10") to either. Each
+a Ladder (one number per resolution level), or a dict from a label (e.g. "Re = 10") to either; a
+number may come as Noted(value, note), the note (e.g. which runs failed) heading the check's detail. Each
 [[expect]] names one quantity and how it is judged:
 
     quantity = "profile error"   the key in measured (required)
@@ -62,6 +63,14 @@ class Ladder:
         pairs = sorted(zip((float(d) for d in dr), (float(v) for v in values)), key=lambda p: -p[0])
         object.__setattr__(self, "dr", tuple(p[0] for p in pairs))
         object.__setattr__(self, "values", tuple(p[1] for p in pairs))
+
+
+@dataclass(frozen=True)
+class Noted:
+    """A measured number with what the reader should see beside it (None: not measured)."""
+
+    value: float | None
+    note: str
 
 
 def validate(tables: Any, where: str) -> list[dict]:
@@ -156,6 +165,9 @@ def _bound_check(case: str, e: dict, name: str, value: Any, scale: Any, detail: 
         if not isinstance(scale, (int, float)) or isinstance(scale, bool):
             return failed(case, name, f"bound_per '{e['bound_per']}' has no number for this check")
         bound = [b * scale for b in bound] if isinstance(bound, list) else bound * scale
+    if isinstance(value, Noted):
+        detail = f"{value.note}; {detail}"
+        value = math.nan if value.value is None else value.value
     if not isinstance(value, (int, float)) or isinstance(value, bool):
         return failed(case, name, f"'{e['quantity']}' is not a number here ({type(value).__name__}): "
                                   "a Ladder needs level = finest, every or max")

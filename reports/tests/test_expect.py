@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from sluice_vv.context import Context
-from sluice_vv.expect import ExpectError, Ladder, judge, validate
+from sluice_vv.expect import ExpectError, Ladder, Noted, judge, validate
 from sluice_vv.report import all_warnings
 from sluice_vv.suite import run_case
 
@@ -32,6 +32,10 @@ def test_a_bound_passes_and_fails_with_its_kind_and_reason() -> None:
     assert one(e, {"slope error": 0.031}).status == "FAIL"
     assert one(e, {"slope error": math.nan}).status == "FAIL"
     assert one(table(quantity="x", op="within", bound=[1.0, 2.0], unit="m"), {"x": 2.5}).expected == "in [1, 2] m"
+    noted = one(e, {"slope error": Noted(0.05, "2 runs failed")})
+    assert noted.status == "FAIL" and noted.detail == "2 runs failed; acceptance: 1 % of u_max"
+    missing = one(e, {"slope error": Noted(None, "not in this tier's sweep")})
+    assert missing.status == "FAIL" and "NaN" in missing.detail and "not in this tier's sweep" in missing.detail
 
 
 def test_an_expected_failure_is_xfail_and_alarms_when_it_passes() -> None:

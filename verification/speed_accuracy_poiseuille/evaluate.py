@@ -10,7 +10,7 @@ import h5py
 import numpy as np
 
 from sluice_vv.cases import CaseError, require_keys
-from sluice_vv.checks import at_most, failed
+from sluice_vv.checks import at_most
 from sluice_vv.report import CaseResult, Table
 from sluice_vv.runner import COST_COLUMNS, RunRequest, cost_cells, total_cost
 from sluice_vv.speed_accuracy import answer, sample

@@ -1,6 +1,6 @@
 """Evaluation of the stability study: every (x, y) point of every [[map]] run, classified stable or
 failed with its cause and time (reports/sluice_vv/stability.py), drawn as a map with markers by
-outcome, and the checks of [expect]."""
+outcome; case.toml judges the nominal runs, the failures at the largest factor and their detection."""
 
 from __future__ import annotations
 
@@ -12,14 +12,14 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from sluice_vv.cases import CaseError, require_keys  # noqa: E402
-from sluice_vv.checks import at_least, at_most  # noqa: E402
+from sluice_vv.expect import Noted  # noqa: E402
 from sluice_vv.plots import stability_map  # noqa: E402
 from sluice_vv.report import CaseResult, Figure, Table  # noqa: E402
 from sluice_vv.runner import COST_COLUMNS, RunRequest, cost_cells, total_cost  # noqa: E402
 from sluice_vv.stability import CRASH, classify  # noqa: E402
 from sluice_vv.sweep import overrides, tier_values, validate_axis  # noqa: E402
 
-TABLES = {"map", "expect"}
+TABLES = {"map"}
 MAP_KEYS = {"name", "scene", "fixed", "energy_margin", "nominal", "x", "y"}
 
 
@@ -53,13 +53,7 @@ def draw(ctx, m: dict, i: int, points, outcomes) -> Figure:
 
 
 def evaluate(case, ctx) -> CaseResult:
-    path = case.folder / "case.toml"
-    expect = case.data["expect"]
-    require_keys(expect, {"nominal_stable", "why_nominal", "failure_at_largest_factor", "why_failure",
-                          "stable_along_nominal_y", "why_stable_along_nominal_y"},
-                 f"{path} [expect]", required={"nominal_stable", "why_nominal"})
-    name = case.name
-    checks, figures, tables, all_runs, n_undetected = [], [], [], [], 0
+    figures, tables, all_runs, n_undetected, measured = [], [], [], 0, {"nominal run stable": {}}
     for i, m in enumerate(case.data["map"]):
         points, requests = plan(case, m, i, ctx.tier)
         runs = ctx.runner.run_all(requests)
@@ -74,25 +68,17 @@ def evaluate(case, ctx) -> CaseResult:
         tables.append(Table(f"{m['name']}: runs", [m["x"]["name"], m["y"]["name"], "outcome", "cause",
                                                   "failure time", "steps"] + COST_COLUMNS, rows))
         nominal = [o for (x, y), o in zip(points, outcomes) if (x, y) == (m["nominal"]["x"], m["nominal"]["y"])]
-        if expect["nominal_stable"]:
-            detail = expect["why_nominal"] if nominal else "the nominal point is not in this tier's sweep"
-            if nominal and not nominal[0].stable:
-                detail = f"{nominal[0].cause} at t = {nominal[0].time:.4g}; {detail}"
-            checks.append(at_least(name, f"{m['name']}: nominal run stable", float(nominal[0].stable) if nominal else None,
-                                   1.0, detail))
-        if m["name"] in expect.get("stable_along_nominal_y", []):
-            y0 = m["nominal"]["y"]
-            failed_at_y0 = [(x, o) for (x, y), o in zip(points, outcomes) if y == y0 and not o.stable]
-            detail = expect["why_stable_along_nominal_y"]
-            if failed_at_y0:
-                detail = "; ".join(f"{m['x']['name']} = {x:g}: {o.cause} at t = {o.time:.4g}" for x, o in failed_at_y0) + "; " + detail
-            checks.append(at_most(name, f"{m['name']}: runs failed at the nominal {m['y']['name']} ({y0:g})",
-                                  float(len(failed_at_y0)), 0.0, detail))
-        if m["name"] in expect.get("failure_at_largest_factor", []):
-            y_max = max(p[1] for p in points)
-            n_fail = sum(not o.stable for p, o in zip(points, outcomes) if p[1] == y_max)
-            checks.append(at_least(name, f"{m['name']}: failures at the largest {m['y']['name']} ({y_max:g})",
-                                   float(n_fail), 1.0, expect["why_failure"]))
-    checks.append(at_most(name, "failures without a detected cause and time", float(n_undetected), 0.0,
-                          "a failed run must leave summary.json naming the cause and the time (exit status 3)"))
-    return CaseResult(name, case.kind, case.claim, checks, figures, tables, total_cost(all_runs))
+        if not nominal:
+            note = "the nominal point is not in this tier's sweep"
+        else:
+            note = "stable" if nominal[0].stable else f"{nominal[0].cause} at t = {nominal[0].time:.4g}"
+        measured["nominal run stable"][m["name"]] = Noted(float(nominal[0].stable) if nominal else None, note)
+        y0, y_max = m["nominal"]["y"], max(p[1] for p in points)
+        failed_at_y0 = [(x, o) for (x, y), o in zip(points, outcomes) if y == y0 and not o.stable]
+        note = "; ".join(f"{m['x']['name']} = {x:g}: {o.cause} at t = {o.time:.4g}" for x, o in failed_at_y0)
+        measured.setdefault(f"runs failed at the nominal {m['y']['name']} ({y0:g})", {})[m["name"]] = \
+            Noted(float(len(failed_at_y0)), note or "none")
+        measured.setdefault(f"failures at the largest {m['y']['name']} ({y_max:g})", {})[m["name"]] = \
+            float(sum(not o.stable for p, o in zip(points, outcomes) if p[1] == y_max))
+    measured["failures without a detected cause and time"] = float(n_undetected)
+    return CaseResult(case.name, case.kind, case.claim, [], figures, tables, total_cost(all_runs), measured=measured)

@@ -1,6 +1,7 @@
 """Evaluation of the open Poiseuille channel: the steady pressure slope against -12 mu U / H^2, the
 velocity profile, the discharge through internal sections, the particle count and the mass ledger,
-over resolution ladders at two Reynolds numbers and for the channel turned by 30 degrees."""
+over resolution ladders at two Reynolds numbers and for the channel turned by 30 degrees; case.toml
+judges them."""
 
 from __future__ import annotations
 
@@ -16,21 +17,17 @@ import numpy as np  # noqa: E402
 from sluice_vv.cases import require_keys  # noqa: E402
 from sluice_vv.channel_flow import (ChannelFrame, count_drift, count_fluctuation, poiseuille_profile,  # noqa: E402
                                     poiseuille_slope, pressure_slope, profile_error, section_discharge)
-from sluice_vv.checks import at_most, failed  # noqa: E402
-from sluice_vv.ladder import order_check  # noqa: E402
+from sluice_vv.checks import failed  # noqa: E402
+from sluice_vv.expect import Ladder  # noqa: E402
 from sluice_vv.plots import convergence  # noqa: E402
 from sluice_vv.report import CaseResult, Figure, Table  # noqa: E402
 from sluice_vv.runner import COST_COLUMNS, RunRequest, cost_cells, total_cost  # noqa: E402
+from sluice_vv.scene import boundary, resolved  # noqa: E402
 from sluice_vv.speed_accuracy import sample  # noqa: E402
 
-TABLES = {"ladder", "reynolds", "inclined", "expect"}
-RHO, U, H, L = 1000.0, 1.0, 1.0, 3.0  # as in channel.toml and channel_inclined.toml
+TABLES = {"ladder", "reynolds", "inclined"}
 SECTIONS = (0.75, 1.5, 2.25)  # s of the discharge sections
 PROFILE_RANGE = (1.0, 2.0)  # s range of the particles the profile is judged on
-EXPECT_KEYS = {"slope_error_at_most", "why_slope", "profile_order_at_least", "why_profile_order",
-               "profile_error_at_most", "why_profile", "discharge_error_at_most_per_dr", "why_discharge",
-               "count_fluctuation_layers_at_most", "why_count_fluctuation", "count_drift_layers_at_most",
-               "why_count_drift", "ledger_closure_at_most", "why_ledger"}
 
 
 def read_rows(path):
@@ -44,8 +41,23 @@ def steady_window(summary) -> float:
     return 0.5 * float(summary["end_time"])
 
 
+def length(points) -> float:
+    (x0, y0), (x1, y1) = points[0][:2], points[-1][:2]
+    return float(np.hypot(x1 - x0, y1 - y0))
+
+
+def channel(run) -> tuple[float, float, float, float]:
+    """rho, the inlet's mean speed U at the end of its ramp, the width H (the inlet) and the length
+    L (the bottom wall), from the run's resolved scene."""
+    scene = resolved(run)
+    inlet = next(b for b in scene["boundary"] if b["name"] == "inlet")
+    return (scene["fluid_properties"]["rho"], float(inlet["speed"][-1][1]), length(inlet["points"]),
+            length(boundary(scene, "bottom")))
+
+
 def measure(run, dr: float, nu: float, frame: ChannelFrame) -> dict:
     """Every measured property of one run; see the claim in case.toml."""
+    RHO, U, H, L = channel(run)  # noqa: N806 - the claim's symbols
     t0 = steady_window(run.summary)
     # Pressure slope: the least-squares dp/ds of the centreline probe at every step, averaged.
     probe = np.loadtxt(run.folder / "probes" / "centreline.csv", delimiter=",", skiprows=1, ndmin=2)
@@ -84,7 +96,7 @@ def measure(run, dr: float, nu: float, frame: ChannelFrame) -> dict:
         "count_drift": count_drift(t[window], count[window]) / layer,
         "ledger_closure": max(abs(float(r["closure"])) for r in ledger) / initial_mass,
         "s_probe": s_probe, "mean_p": mean_p, "exact_slope": exact_slope, "profile_sample": slices,
-        "t": t, "count": count,
+        "t": t, "count": count, "U": U, "H": H, "L": L,
     }
 
 
@@ -95,8 +107,6 @@ def run_group(ctx, scene, levels, extra):
 
 def evaluate(case, ctx) -> CaseResult:
     path = case.folder / "case.toml"
-    expect = case.data["expect"]
-    require_keys(expect, EXPECT_KEYS, f"{path} [expect]", required=EXPECT_KEYS)
     require_keys(case.data["ladder"], {"dr", "h_over_dr", "levels"}, f"{path} [ladder]", required={"dr", "h_over_dr", "levels"})
     require_keys(case.data["reynolds"], {"nu"}, f"{path} [reynolds]", required={"nu"})
     require_keys(case.data["inclined"], {"angle_degrees", "levels"}, f"{path} [inclined]", required={"angle_degrees", "levels"})
@@ -105,46 +115,38 @@ def evaluate(case, ctx) -> CaseResult:
     dr = ladder["dr"][: ladder["levels"][ctx.tier]]
     h = ladder["h_over_dr"]
     viscosities = case.data["reynolds"]["nu"]
-    slope_bounds = expect["slope_error_at_most"]
-    if len(slope_bounds) != len(viscosities):
-        raise ValueError(f"{path} [expect] slope_error_at_most: one bound per [reynolds] nu ({len(viscosities)}), got {len(slope_bounds)}")
-    groups = []  # (label, nu, frame, dr list, runs, slope bound, straight)
-    for nu, bound in zip(viscosities, slope_bounds):
-        runs = run_group(ctx, case.scenes[0], [(d, h) for d in dr], (f"fluid_properties.nu={nu}",))
-        groups.append((f"Re = {U * H / nu:g}", nu, ChannelFrame(), dr, runs, bound, True))
+    groups = []  # (label suffix, nu, frame, dr list, runs)
+    for nu in viscosities:
+        groups.append(("", nu, ChannelFrame(), dr,
+                       run_group(ctx, case.scenes[0], [(d, h) for d in dr], (f"fluid_properties.nu={nu}",))))
     inclined = case.data["inclined"]
     dr_inclined = ladder["dr"][: inclined["levels"][ctx.tier]]
     nu0 = viscosities[0]
-    groups.append((f"Re = {U * H / nu0:g}, inclined {inclined['angle_degrees']:g} deg", nu0,
+    groups.append((f", inclined {inclined['angle_degrees']:g} deg", nu0,
                    ChannelFrame((0.0, 0.0), inclined["angle_degrees"]), dr_inclined,
-                   run_group(ctx, case.scenes[1], [(d, h) for d in dr_inclined], (f"fluid_properties.nu={nu0}",)),
-                   slope_bounds[0], False))
+                   run_group(ctx, case.scenes[1], [(d, h) for d in dr_inclined], (f"fluid_properties.nu={nu0}",))))
     bad = [r for g in groups for r in g[4] if not r.ok]
     if bad:
         return CaseResult(name, case.kind, case.claim, [failed(name, "runs", bad[0].cause)])
 
-    checks, rows, samples = [], [], []
+    measured = {q: {} for q in ("pressure slope error", "profile", "discharge error", "particle count fluctuation (layers)",
+                                "particle count drift (layers)", "mass ledger closure", "dr / H")}
+    rows, samples = [], []
     fig, axes = plt.subplots(2, 2, figsize=(12, 8))
     ax_p, ax_u, ax_n, ax_e = axes.ravel()
-    for label, nu, frame, levels, runs, slope_bound, straight in groups:
+    for suffix, nu, frame, levels, runs in groups:
         m = [measure(r, d, nu, frame) for r, d in zip(runs, levels)]
         finest = m[-1]
-        checks.append(at_most(name, f"{label}: pressure slope error, finest", abs(finest["slope_error"]),
-                              slope_bound, expect["why_slope"]))
-        checks.append(at_most(name, f"{label}: profile error, finest", finest["profile_error"],
-                              expect["profile_error_at_most"], expect["why_profile"]))
-        if len(levels) >= 3 and straight:  # two levels give a local order too noisy to judge (0.86 against 1.2 over three)
-            checks.append(order_check(name, f"{label}: profile", levels, [x["profile_error"] for x in m],
-                                      expect["profile_order_at_least"], expect["why_profile_order"]))
-        for d, x in zip(levels, m):
-            checks.append(at_most(name, f"{label}, dr = {d}: discharge error", x["discharge_error"],
-                                  expect["discharge_error_at_most_per_dr"] * d / H, expect["why_discharge"]))
-            checks.append(at_most(name, f"{label}, dr = {d}: particle count fluctuation (layers)", x["count_fluctuation"],
-                                  expect["count_fluctuation_layers_at_most"], expect["why_count_fluctuation"]))
-            checks.append(at_most(name, f"{label}, dr = {d}: particle count drift (layers)", abs(x["count_drift"]),
-                                  expect["count_drift_layers_at_most"], expect["why_count_drift"]))
-            checks.append(at_most(name, f"{label}, dr = {d}: mass ledger closure", x["ledger_closure"],
-                                  expect["ledger_closure_at_most"], expect["why_ledger"]))
+        U, H, L = finest["U"], finest["H"], finest["L"]  # noqa: N806 - the claim's symbols
+        label = f"Re = {U * H / nu:g}{suffix}"
+        for quantity, values in (("pressure slope error", [abs(x["slope_error"]) for x in m]),
+                                 ("profile", [x["profile_error"] for x in m]),
+                                 ("discharge error", [x["discharge_error"] for x in m]),
+                                 ("particle count fluctuation (layers)", [x["count_fluctuation"] for x in m]),
+                                 ("particle count drift (layers)", [abs(x["count_drift"]) for x in m]),
+                                 ("mass ledger closure", [x["ledger_closure"] for x in m]),
+                                 ("dr / H", [d / x["H"] for d, x in zip(levels, m)])):
+            measured[quantity][label] = Ladder(levels, values)
         for d, r, x in zip(levels, runs, m):
             rows.append([label, d, int(r.summary["n_particles"]), int(r.summary["n_steps"]), x["slope"],
                          x["slope_error"], x["slope_scatter"], x["profile_error"], x["discharge_error"],
@@ -181,7 +183,7 @@ def evaluate(case, ctx) -> CaseResult:
                    "profile error", "max discharge error", "count fluctuation", "count drift", "ledger closure"]
                   + COST_COLUMNS, rows)
     runs = [r for g in groups for r in g[4]]
-    return CaseResult(name, case.kind, case.claim, checks,
+    return CaseResult(name, case.kind, case.claim, [],
                       [Figure("mean centreline pressure, profile, particle count, profile error ladder", fig_path)],
-                      [table], total_cost(runs), samples)
+                      [table], total_cost(runs), samples, measured=measured)
 

@@ -12,14 +12,11 @@ import h5py  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from sluice_vv.convergence import local_orders  # noqa: E402
 from sluice_vv.expect import Ladder  # noqa: E402
-from sluice_vv.ladder import run_ladder  # noqa: E402
+from sluice_vv.ladder import ladder_result, run_ladder  # noqa: E402
 from sluice_vv.plots import convergence  # noqa: E402
-from sluice_vv.report import CaseResult, Figure, Table  # noqa: E402
-from sluice_vv.runner import COST_COLUMNS, cost_cells, total_cost  # noqa: E402
+from sluice_vv.report import CaseResult, Figure  # noqa: E402
 from sluice_vv.scene import resolved  # noqa: E402
-from sluice_vv.speed_accuracy import sample  # noqa: E402
 
 TABLES = {"ladder"}
 LATE = 1.0  # s: the spurious speed is judged over the last second
@@ -45,7 +42,7 @@ def evaluate(case, ctx) -> CaseResult:
     rho, g = scene["fluid_properties"]["rho"], -scene["fluid_properties"]["gravity"][1]
     depth = scene["initial"]["hydrostatic_level"]
     wave_speed = np.sqrt(g * depth)
-    p_errors, late, whole, rows = [], [], [], []
+    p_errors, late, whole = [], [], []
     fig, (ax_p, ax_u, ax_e) = plt.subplots(1, 3, figsize=(14, 4))
     for d, r in zip(dr, runs):
         x, p, kind, surface = last_snapshot(r.folder)
@@ -55,8 +52,6 @@ def evaluate(case, ctx) -> CaseResult:
         t, speed = speed_history(r.folder)
         late.append(float(speed[t >= t[-1] - LATE].max() / wave_speed))
         whole.append(float(speed.max() / wave_speed))
-        rows.append([d, int(r.summary["n_particles"]), int(r.summary["n_steps"]), p_errors[-1], late[-1], whole[-1]]
-                    + cost_cells(r))
         ax_p.plot(p[inner] / (rho * g * depth), x[inner, 1] / depth, ".", ms=2, label=f"dr = {d}")
         ax_u.semilogy(t, speed / wave_speed, lw=1, label=f"dr = {d}")
     zz = np.linspace(0, 1, 11)
@@ -75,15 +70,7 @@ def evaluate(case, ctx) -> CaseResult:
     fig_path = ctx.figure_dir / "hydrostatic_tank.png"
     fig.savefig(fig_path, dpi=110)
     plt.close(fig)
-    orders = local_orders(dr, p_errors)
-    for i, row in enumerate(rows):
-        row.insert(4, orders[i - 1] if i else None)
-    tables = [Table("levels (local order: from the next coarser level)",
-                    ["dr", "particles", "steps", "p rel. L2 error", "local order", "late max |u| / sqrt(gd)",
-                     "max |u| / sqrt(gd)"] + COST_COLUMNS, rows)]
-    samples = [sample(r, {"dr": d}, e, "pressure rel. L2 error") for d, r, e in zip(dr, runs, p_errors)]
     measured = {"pressure": Ladder(dr, p_errors), "spurious speed, last second": Ladder(dr, late),
                 "spurious speed, whole run": Ladder(dr, whole)}
-    return CaseResult(case.name, case.kind, case.claim, [],
-                      [Figure("pressure profile, spurious speed, error ladder", fig_path)],
-                      tables, total_cost(runs), samples, measured=measured)
+    return ladder_result(case, dr, runs, measured, [Figure("pressure profile, spurious speed, error ladder", fig_path)],
+                         "pressure")

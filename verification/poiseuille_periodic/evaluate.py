@@ -10,14 +10,11 @@ import h5py  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from sluice_vv.convergence import local_orders  # noqa: E402
 from sluice_vv.expect import Ladder  # noqa: E402
-from sluice_vv.ladder import run_ladder  # noqa: E402
+from sluice_vv.ladder import ladder_result, run_ladder  # noqa: E402
 from sluice_vv.plots import convergence  # noqa: E402
-from sluice_vv.report import CaseResult, Figure, Table  # noqa: E402
-from sluice_vv.runner import COST_COLUMNS, cost_cells, total_cost  # noqa: E402
+from sluice_vv.report import CaseResult, Figure  # noqa: E402
 from sluice_vv.scene import boundary, resolved  # noqa: E402
-from sluice_vv.speed_accuracy import sample  # noqa: E402
 
 TABLES = {"ladder"}
 
@@ -39,7 +36,7 @@ def evaluate(case, ctx) -> CaseResult:
     def exact(y):
         return g_x / (2.0 * nu) * y * (width - y)
 
-    errors, transverse, rows = [], [], []
+    errors, transverse = [], []
     fig, (ax_profile, ax_error) = plt.subplots(1, 2, figsize=(10, 4))
     for d, r in zip(dr, runs):
         x, v, kind = last_snapshot(r.folder)
@@ -48,8 +45,6 @@ def evaluate(case, ctx) -> CaseResult:
         ref = exact(y)
         errors.append(float(np.sqrt(np.sum((u[:, 0] - ref) ** 2) / np.sum(ref**2))))
         transverse.append(float(np.max(np.abs(u[:, 1])) / exact(0.5 * width)))
-        rows.append([d, int(r.summary["n_particles"]), int(r.summary["n_steps"]), errors[-1], transverse[-1]]
-                    + cost_cells(r))
         ax_profile.plot(u[:, 0], y, ".", ms=2, label=f"dr = {d}")
     yy = np.linspace(0, width, 101)
     ax_profile.plot(exact(yy), yy, "k-", lw=1, label="analytic")
@@ -62,13 +57,5 @@ def evaluate(case, ctx) -> CaseResult:
     fig_path = ctx.figure_dir / "poiseuille_profile.png"
     fig.savefig(fig_path, dpi=110)
     plt.close(fig)
-    orders = local_orders(dr, errors)
-    for i, row in enumerate(rows):
-        row.insert(4, orders[i - 1] if i else None)
-    tables = [Table("levels (local order: from the next coarser level)",
-                    ["dr", "particles", "steps", "rel. L2 error", "local order", "max |u_y| / u_max"] + COST_COLUMNS,
-                    rows)]
-    samples = [sample(r, {"dr": d}, e, "rel. L2 error of u_x") for d, r, e in zip(dr, runs, errors)]
     measured = {"velocity profile": Ladder(dr, errors), "transverse velocity / u_max": Ladder(dr, transverse)}
-    return CaseResult(case.name, case.kind, case.claim, [], [Figure("steady profile and error ladder", fig_path)],
-                      tables, total_cost(runs), samples, measured=measured)
+    return ladder_result(case, dr, runs, measured, [Figure("steady profile and error ladder", fig_path)], "velocity profile")

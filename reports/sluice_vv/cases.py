@@ -10,8 +10,8 @@ of the suite still runs.
 Scenes are paths relative to the case folder (a case may run another case's scene, e.g.
 "../poiseuille_periodic/channel.toml"). Reference files ([case] references) are looked up in the
 case folder, then in reference_data/ and ../shared/reference_data/ of the repository; each must
-open with '#' comment lines, one of them giving its source ("# SOURCE: ..."). Three optional tables
-are the harness's own: [speed_accuracy] (target_error: the error the Pareto answer is asked for),
+open with '#' comment lines, one of them giving its source ("# SOURCE: ..."). Four optional tables
+are the harness's own: [[expect]] (the checks, expect.py), [speed_accuracy] (target_error: the error the Pareto answer is asked for),
 [drift] (band: relative move of a check's measurement against the release baseline that is
 reported as a warning, default 0.1; bands: per-check bands by check name) and
 [expected_failures] (check name = "reason": a known failure, reported as XFAIL and not failing the
@@ -35,7 +35,7 @@ CASE_KEYS = {"name", "kind", "claim", "scenes"}
 OPTIONAL_CASE_KEYS = {"references"}
 KINDS = {"verification", "validation"}
 HARNESS_TABLES = {"speed_accuracy": {"target_error", "why"}, "drift": {"band", "bands"}}
-EXPECT = "expect"  # [[expect]]: the checks as data (expect.py), unless the evaluator claims the table
+EXPECT = "expect"  # [[expect]]: the checks as data (expect.py), judged by the harness
 EXPECTED_FAILURES = "expected_failures"  # check name = reason; any check name is a key
 REFERENCE_DIRS = ("reference_data", "../shared/reference_data")
 
@@ -127,7 +127,9 @@ def load_case(folder: Path) -> Case:
     if not hasattr(module, "evaluate") or not hasattr(module, "TABLES"):
         raise CaseError(f"{evaluator_path}: must define evaluate(case, ctx) and TABLES")
     require_keys(data, {"case", EXPECT, EXPECTED_FAILURES} | set(HARNESS_TABLES) | set(module.TABLES), str(path))
-    if EXPECT in data and EXPECT not in module.TABLES:
+    if EXPECT in module.TABLES:
+        raise CaseError(f"{evaluator_path}: TABLES names '{EXPECT}', the harness's: checks are [[expect]] tables")
+    if EXPECT in data:
         try:
             validate_expect(data[EXPECT], str(path))
         except ExpectError as e:

@@ -32,7 +32,7 @@ def with_expectations(case: Case, result: CaseResult) -> CaseResult:
     """The checks of the case's [[expect]] tables, judged against result.measured, after the case's
     own checks (e.g. a failed run). A case whose runs failed measured nothing: its own failed check
     says why, and the tables are not judged."""
-    if EXPECT not in case.data or EXPECT in case.evaluator.TABLES:
+    if EXPECT not in case.data:
         return result
     if not result.measured and result.checks:
         return result

@@ -156,3 +156,6 @@ def test_the_suite_judges_the_tables_of_a_case(tmp_path: Path) -> None:
     (folder / "case.toml").write_text(CASE + order.replace("kind = \"derived\"\n", ""))
     broken = run_case(folder, ctx)
     assert broken.kind == "broken" and "'kind' is missing" in broken.checks[0].detail
+    (folder / "evaluate.py").write_text(EVALUATOR.replace("TABLES = set()", 'TABLES = {"expect"}'))
+    claimed = run_case(folder, ctx)
+    assert claimed.kind == "broken" and "the harness's" in claimed.checks[0].detail

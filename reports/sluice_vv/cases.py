@@ -1,7 +1,8 @@
 """Discovery and strict loading of V&V cases.
 
 A case is a folder under verification/ or validation/ holding case.toml (its claim and its
-expectations, as data) and evaluate.py (which turns runs into checks). Adding a case means adding
+expectations, as data: the [[expect]] tables of expect.py) and evaluate.py (which turns runs into
+measured quantities; the harness judges them). Adding a case means adding
 a folder; the harness never changes. A case file with an unknown key, a missing scene, a missing
 evaluator or a reference file without a source header is reported as a broken case, and the rest
 of the suite still runs.
@@ -9,8 +10,8 @@ of the suite still runs.
 Scenes are paths relative to the case folder (a case may run another case's scene, e.g.
 "../poiseuille_periodic/channel.toml"). Reference files ([case] references) are looked up in the
 case folder, then in reference_data/ and ../shared/reference_data/ of the repository; each must
-open with '#' comment lines, one of them giving its source ("# SOURCE: ..."). Three optional tables
-are the harness's own: [speed_accuracy] (target_error: the error the Pareto answer is asked for),
+open with '#' comment lines, one of them giving its source ("# SOURCE: ..."). Four optional tables
+are the harness's own: [[expect]] (the checks, expect.py), [speed_accuracy] (target_error: the error the Pareto answer is asked for),
 [drift] (band: relative move of a check's measurement against the release baseline that is
 reported as a warning, default 0.1; bands: per-check bands by check name) and
 [expected_failures] (check name = "reason": a known failure, reported as XFAIL and not failing the
@@ -26,12 +27,15 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any
 
+from .expect import ExpectError, validate as validate_expect
+
 TIERS = ("quick", "nightly", "release")
 TIER_BUDGET_S = {"quick": 600.0, "nightly": 7200.0, "release": 28800.0}  # on the 2-core CI machine
 CASE_KEYS = {"name", "kind", "claim", "scenes"}
 OPTIONAL_CASE_KEYS = {"references"}
 KINDS = {"verification", "validation"}
 HARNESS_TABLES = {"speed_accuracy": {"target_error", "why"}, "drift": {"band", "bands"}}
+EXPECT = "expect"  # [[expect]]: the checks as data (expect.py), judged by the harness
 EXPECTED_FAILURES = "expected_failures"  # check name = reason; any check name is a key
 REFERENCE_DIRS = ("reference_data", "../shared/reference_data")
 
@@ -122,5 +126,12 @@ def load_case(folder: Path) -> Case:
     spec.loader.exec_module(module)
     if not hasattr(module, "evaluate") or not hasattr(module, "TABLES"):
         raise CaseError(f"{evaluator_path}: must define evaluate(case, ctx) and TABLES")
-    require_keys(data, {"case", EXPECTED_FAILURES} | set(HARNESS_TABLES) | set(module.TABLES), str(path))
+    require_keys(data, {"case", EXPECT, EXPECTED_FAILURES} | set(HARNESS_TABLES) | set(module.TABLES), str(path))
+    if EXPECT in module.TABLES:
+        raise CaseError(f"{evaluator_path}: TABLES names '{EXPECT}', the harness's: checks are [[expect]] tables")
+    if EXPECT in data:
+        try:
+            validate_expect(data[EXPECT], str(path))
+        except ExpectError as e:
+            raise CaseError(str(e)) from e
     return Case(folder, meta["name"], meta["kind"], meta["claim"].strip(), scenes, data, module)

@@ -1,5 +1,5 @@
-"""Evaluation of the periodic Poiseuille case: relative L2 error of the steady velocity profile
-over a resolution ladder, its fitted order, and the transverse velocity, from the last snapshot."""
+"""Evaluation of the periodic Poiseuille case: relative L2 error of the steady velocity profile and
+the transverse velocity over a resolution ladder, from the last snapshot; case.toml judges them."""
 
 from __future__ import annotations
 
@@ -10,21 +10,13 @@ import h5py  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from sluice_vv.cases import require_keys  # noqa: E402
-from sluice_vv.checks import at_most  # noqa: E402
-from sluice_vv.convergence import local_orders  # noqa: E402
-from sluice_vv.ladder import order_check, run_ladder  # noqa: E402
-from sluice_vv.report import CaseResult, Figure, Table  # noqa: E402
+from sluice_vv.expect import Ladder  # noqa: E402
+from sluice_vv.ladder import ladder_result, run_ladder  # noqa: E402
 from sluice_vv.plots import convergence  # noqa: E402
-from sluice_vv.runner import COST_COLUMNS, cost_cells, total_cost  # noqa: E402
-from sluice_vv.speed_accuracy import sample  # noqa: E402
+from sluice_vv.report import CaseResult, Figure  # noqa: E402
+from sluice_vv.scene import boundary, resolved  # noqa: E402
 
-TABLES = {"ladder", "expect"}
-G_X, NU, H = 0.8, 0.1, 1.0  # as in channel.toml
-
-
-def exact(y):
-    return G_X / (2.0 * NU) * y * (H - y)
+TABLES = {"ladder"}
 
 
 def last_snapshot(folder):
@@ -34,15 +26,17 @@ def last_snapshot(folder):
 
 
 def evaluate(case, ctx) -> CaseResult:
-    path = case.folder / "case.toml"
-    expect = case.data["expect"]
-    require_keys(expect, {"order_at_least", "why_order", "finest_error_at_most", "why_error",
-                          "transverse_at_most", "why_transverse"}, f"{path} [expect]")
-    name = case.name
     dr, runs, failure = run_ladder(case, ctx)
     if failure:
         return failure
-    errors, transverse, rows = [], [], []
+    scene = resolved(runs[0])
+    g_x, nu = scene["fluid_properties"]["gravity"][0], scene["fluid_properties"]["nu"]
+    width = boundary(scene, "top")[0][1] - boundary(scene, "bottom")[0][1]
+
+    def exact(y):
+        return g_x / (2.0 * nu) * y * (width - y)
+
+    errors, transverse = [], []
     fig, (ax_profile, ax_error) = plt.subplots(1, 2, figsize=(10, 4))
     for d, r in zip(dr, runs):
         x, v, kind = last_snapshot(r.folder)
@@ -50,30 +44,18 @@ def evaluate(case, ctx) -> CaseResult:
         y, u = x[free, 1], v[free]
         ref = exact(y)
         errors.append(float(np.sqrt(np.sum((u[:, 0] - ref) ** 2) / np.sum(ref**2))))
-        transverse.append(float(np.max(np.abs(u[:, 1])) / exact(0.5 * H)))
-        rows.append([d, int(r.summary["n_particles"]), int(r.summary["n_steps"]), errors[-1], transverse[-1]]
-                    + cost_cells(r))
+        transverse.append(float(np.max(np.abs(u[:, 1])) / exact(0.5 * width)))
         ax_profile.plot(u[:, 0], y, ".", ms=2, label=f"dr = {d}")
-    yy = np.linspace(0, H, 101)
+    yy = np.linspace(0, width, 101)
     ax_profile.plot(exact(yy), yy, "k-", lw=1, label="analytic")
     ax_profile.set_xlabel("u_x (m/s)")
     ax_profile.set_ylabel("y (m)")
     ax_profile.legend(fontsize=8)
-    checks = [order_check(name, "velocity profile", dr, errors, expect["order_at_least"], expect["why_order"])]
-    checks.append(at_most(name, "velocity profile: finest error", errors[-1], expect["finest_error_at_most"], expect["why_error"]))
-    checks.append(at_most(name, "transverse velocity / u_max", transverse[-1], expect["transverse_at_most"], expect["why_transverse"]))
     convergence(ax_error, dr, errors, "relative L2 error", slope=1.0)
     ax_error.set_xlabel("dr")
     fig.tight_layout()
     fig_path = ctx.figure_dir / "poiseuille_profile.png"
     fig.savefig(fig_path, dpi=110)
     plt.close(fig)
-    orders = local_orders(dr, errors)
-    for i, row in enumerate(rows):
-        row.insert(4, orders[i - 1] if i else None)
-    tables = [Table("levels (local order: from the next coarser level)",
-                    ["dr", "particles", "steps", "rel. L2 error", "local order", "max |u_y| / u_max"] + COST_COLUMNS,
-                    rows)]
-    samples = [sample(r, {"dr": d}, e, "rel. L2 error of u_x") for d, r, e in zip(dr, runs, errors)]
-    return CaseResult(name, case.kind, case.claim, checks, [Figure("steady profile and error ladder", fig_path)], tables,
-                      total_cost(runs), samples)
+    measured = {"velocity profile": Ladder(dr, errors), "transverse velocity / u_max": Ladder(dr, transverse)}
+    return ladder_result(case, dr, runs, measured, [Figure("steady profile and error ladder", fig_path)], "velocity profile")

@@ -207,6 +207,55 @@ TEST(UsawOperators, ConcentrationDeficitMakesTheLaplacianExactOnLinearFields) {
   EXPECT_GT(worst_plain, 0.3 * scale);
 }
 
+// Energy stability of the projection (Cummins & Rudman 1999): with the gamma-weighted volumes as
+// inner product, sum_a V_a gamma_a u_a . G{p}_a = -sum_a V_a gamma_a p_a D{u}_a makes the pressure
+// do no net work, so repeated projections cannot feed kinetic energy. For G+ (eq. 5) and D (eq. 10)
+// the pair sums cancel exactly (w_ab symmetric, grad w_ab antisymmetric) and the segment sums leave
+// -sum_a V_a sum_s (p_s u_a + p_a u_s) . grad gamma_as, zero with u and p zero on the walls.
+// G- (eq. 9) and its renormalised form, which the velocity correction uses because they are exact
+// on linear fields, are not the adjoint: their mismatch is what a projection can inject per step.
+// With positions frozen and gravity off, repeated projections on a disordered still-water strip at
+// nu = 1e-6 grow E_k from 4.8e-2 to 8.0e-2 J/m in 77 steps with the renormalised G- and decay
+// with G+ (hydrostatic_tank/README.md).
+TEST(UsawOperators, GradientPlusIsTheNegativeAdjointOfTheDivergence) {
+  const auto d = half_filled_box(0.025, 0.2);
+  const auto u = d.view();
+  const auto& p = d.particles;
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  std::vector<double> pressure(p.size(), 0.0);
+  std::vector<Vec2> velocity(p.size(), Vec2::Zero());
+  for (std::size_t a = 0; a < p.size(); ++a) {
+    if (p.kind[a] != ParticleKind::free) continue;  // u = p = 0 on the wall vertices
+    pressure[a] = uniform(random);
+    velocity[a] = Vec2(uniform(random), uniform(random));
+  }
+  const std::vector<double> pressure_s(d.mesh.n_segments(), 0.0);
+  const std::vector<Vec2> velocity_s(d.mesh.n_segments(), Vec2::Zero());
+  double work_plus = 0.0, work_minus = 0.0, work_renormalised = 0.0, divergence_work = 0.0, scale = 0.0;
+  for (std::size_t a = 0; a < p.size(); ++a) {
+    if (p.kind[a] != ParticleKind::free) continue;
+    const double weight = p.volume[a] * p.gamma[a];
+    const auto r_as = [&](int s) { return Vec2(p.position[a] - d.mesh.segment_midpoint(static_cast<std::size_t>(s))); };
+    const Vec2 g_plus = gradient_plus<2, double>(u, pressure, pressure_s, a);
+    work_plus += weight * velocity[a].dot(g_plus);
+    work_minus += weight * velocity[a].dot(gradient_minus<2, double>(u, pressure, pressure_s, a));
+    work_renormalised += weight * velocity[a].dot(gradient_renormalised<2>(u, r_as, pressure, pressure_s, a));
+    divergence_work += weight * pressure[a] * divergence<2>(u, velocity, velocity_s, a);
+    scale += weight * velocity[a].norm() * g_plus.norm();
+  }
+  // derived: an algebraic identity, exact up to the round-off of about 1e3 sums of 1e2 terms
+  EXPECT_LT(std::abs(work_plus + divergence_work), 1e-12 * scale);
+  // the pairs that are not adjoint miss by a finite part of the work (measured 0.034 for G- and
+  // 0.044 for its renormalised form on this box)
+  const double miss_minus = std::abs(work_minus + divergence_work) / scale;
+  const double miss_renormalised = std::abs(work_renormalised + divergence_work) / scale;
+  EXPECT_GT(miss_minus, 1e-3);
+  EXPECT_GT(miss_renormalised, 1e-3);
+  std::cout << "adjoint mismatch / work scale: G+ " << std::abs(work_plus + divergence_work) / scale
+            << ", G- " << miss_minus << ", G- renormalised " << miss_renormalised << "\n";
+}
+
 TEST(UsawOperators, NeumannDataEntersTheLaplacian) {
   // phi = y near the bottom wall: exact Neumann data (dphi/dn = 1 on the bottom, n = +y) cancels
   // the truncated pair sum; dropping it leaves an error of order |grad phi| / h.

@@ -75,15 +75,23 @@ AtRest at_rest(const UsawDiscretisation2D& d, double level) {
   return s;
 }
 
+// The PPE of the box at rest (water up to level), assembled with the given options.
+PressurePoissonSystem assembled_at_rest(UsawDiscretisation2D& d, double level, double dr,
+                                        const PressureOptions& options = {}) {
+  const OpenBoundaries2D openings(d, kRho, kGravity, dr);
+  const AtRest s = at_rest(d, level);
+  PressurePoissonSystem system;
+  assemble_pressure_poisson_2d(d, openings, options, kRho, kDt, dr, s.predicted,
+                               s.previous_gradient, system);
+  return system;
+}
+
 // The largest |A p - B| / scale over the rows that are assembled (not of known pressure).
 double worst_hydrostatic_residual(UsawDiscretisation2D& d, double level, bool consistent) {
-  const OpenBoundaries2D openings(d, kRho, kGravity, 0.05);
   PressureOptions options;
   options.consistent_laplacian = consistent;
   const AtRest s = at_rest(d, level);
-  PressurePoissonSystem system;
-  assemble_pressure_poisson_2d(d, openings, options, kRho, kDt, 0.05, s.predicted,
-                               s.previous_gradient, system);
+  const PressurePoissonSystem system = assembled_at_rest(d, level, 0.05, options);
   double worst = 0.0;
   for (std::size_t a = 0; a < d.particles.size(); ++a) {
     if (system.known_pressure[a]) continue;
@@ -110,11 +118,7 @@ TEST(PpeAssembly2D,
   const double level = 0.6, dr = 0.025;
   auto d = box(dr, level);
   mark_top_row(d, dr);
-  const OpenBoundaries2D openings(d, kRho, kGravity, dr);
-  const AtRest s = at_rest(d, level);
-  PressurePoissonSystem system;
-  assemble_pressure_poisson_2d(d, openings, PressureOptions{}, kRho, kDt, dr, s.predicted,
-                               s.previous_gradient, system);
+  const PressurePoissonSystem system = assembled_at_rest(d, level, dr);
   const auto& p = d.particles;
   // Whole lattice within the support 2h = 4 dr: no wall, and below it the free surface at level.
   const auto bulk = [&](std::size_t a) {
@@ -154,11 +158,7 @@ TEST(PpeAssembly2D, FreeSurfaceRowsArePZeroAndAClosedBoxPinsOneRow) {
     const double level = 0.6;
     auto d = box(dr, level);
     mark_top_row(d, dr);
-    const OpenBoundaries2D openings(d, kRho, kGravity, dr);
-    const AtRest s = at_rest(d, level);
-    PressurePoissonSystem system;
-    assemble_pressure_poisson_2d(d, openings, PressureOptions{}, kRho, kDt, dr, s.predicted,
-                                 s.previous_gradient, system);
+    const PressurePoissonSystem system = assembled_at_rest(d, level, dr);
     EXPECT_FALSE(system.pinned_row.has_value());
     int n_surface = 0;
     for (std::size_t a = 0; a < d.particles.size(); ++a) {
@@ -172,11 +172,7 @@ TEST(PpeAssembly2D, FreeSurfaceRowsArePZeroAndAClosedBoxPinsOneRow) {
   }
   {
     auto d = box(dr, 1.0);  // full: walls all round, no free surface
-    const OpenBoundaries2D openings(d, kRho, kGravity, dr);
-    const AtRest s = at_rest(d, 1.0);
-    PressurePoissonSystem system;
-    assemble_pressure_poisson_2d(d, openings, PressureOptions{}, kRho, kDt, dr, s.predicted,
-                                 s.previous_gradient, system);
+    const PressurePoissonSystem system = assembled_at_rest(d, 1.0, dr);
     ASSERT_TRUE(system.pinned_row.has_value());
     const std::size_t pinned = *system.pinned_row;
     EXPECT_TRUE(identity_row(system.matrix, pinned));

@@ -1,5 +1,7 @@
 // The sluice command line:
-//   sluice run SCENE --out DIR [--set key=value ...] [--restart] [--force]   a flow run
+//   sluice run SCENE --out DIR [--set key=value ...] [--restart] [--force] [--dry-run]  a flow run
+//       (--dry-run: the initial particles and the boundary as snapshot 0, the resource estimate
+//       on stdout and in OUT/resource_estimate.txt, then exit 0)
 //   sluice operators SCENE --out DIR [--set key=value ...] [--force]         USAW operator check
 //   sluice version   (or sluice --version)
 // Exit status: 0 done; 2 bad input (scene, --set, --out, checkpoint), one message naming the
@@ -11,6 +13,7 @@
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <new>
 
@@ -67,7 +70,12 @@ int main(int argc, char** argv) {
     sub->add_option("--set", overrides, "override a scene key: key.path=value");
     sub->add_flag("--force", force, "run a scene whose resource estimate is over the budget");
   }
+  bool dry_run = false;
   run->add_flag("--restart", restart, "continue from OUT/checkpoint.h5");
+  run->add_flag("--dry-run", dry_run,
+                "write the initial particles and the boundary as snapshot 0 and the resource "
+                "estimate, then stop")
+      ->excludes(run->get_option("--restart"));
 
   try {
     app.parse(argc, argv);
@@ -93,7 +101,12 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (!scene.flow) throw sluice::InputError(scene_path + ": key 'time' is missing (needed by `sluice run`)");
-    return sluice::run_flow_2d(scene, {out_dir, restart, static_cast<bool>(isatty(STDERR_FILENO))});
+    if (dry_run) {
+      const std::string estimate = sluice::describe(sluice::estimate_resources(scene));
+      std::cout << estimate << "\n";
+      std::ofstream(out_dir / "resource_estimate.txt") << estimate << "\n";
+    }
+    return sluice::run_flow_2d(scene, {out_dir, restart, static_cast<bool>(isatty(STDERR_FILENO)), dry_run});
   } catch (const std::exception& e) {
     return fail(e.what(), dynamic_cast<const sluice::InputError*>(&e) != nullptr, out_usable,
                 out_dir, scene_path, cost);

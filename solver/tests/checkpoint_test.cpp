@@ -221,7 +221,7 @@ class HandMade {
     H5Tset_size(text, format.size() + 1);
     attribute("format", text, format.c_str());
     H5Tclose(text);
-    const std::int32_t version = 2;
+    const std::int32_t version = 3;
     attribute("format_version", H5T_NATIVE_INT32, &version);
     attribute("n_points", H5T_NATIVE_UINT64, &n_points);
     attribute("dimension", H5T_NATIVE_INT32, &dimension);

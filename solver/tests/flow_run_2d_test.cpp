@@ -10,6 +10,11 @@
 #include <fstream>
 #include <sstream>
 #include <nlohmann/json.hpp>
+#include <algorithm>
+#include <map>
+#include <set>
+
+#include <hdf5.h>
 
 #include "checkpoint.hpp"
 #include "test_scenes.hpp"
@@ -233,6 +238,9 @@ void expect_restart_reproduces(const std::string& scene, const std::string& name
   EXPECT_EQ(a.n_points, b.n_points);
   EXPECT_EQ(a.counters, b.counters);  // step, and per opening the particles created and removed
   EXPECT_EQ(a.scalars, b.scalars);    // time, and the mass ledger
+  // the particle ids (and next_id among the counters) too: a restart continues the pathlines
+  EXPECT_EQ(a.integer, b.integer);
+  ASSERT_TRUE(a.integer.contains("id"));
   for (const char* field : {"position", "velocity", "pressure", "volume"}) {
     ASSERT_EQ(a.real.at(field).size(), b.real.at(field).size()) << field;
     EXPECT_EQ(std::memcmp(a.real.at(field).data(), b.real.at(field).data(), a.real.at(field).size() * sizeof(double)), 0)
@@ -325,6 +333,95 @@ TEST(FlowRun2D, RestartDropsATornRowAndGarbage) {
     ASSERT_EQ(rows[i][0], static_cast<double>(i + 1)) << "row " << i;
   EXPECT_EQ(static_cast<std::int64_t>(rows.size()),
             read_checkpoint(dir / "checkpoint.h5").counters.at("step"));
+}
+
+// The id, kind and position of each particle of a snapshot, read as ParaView would.
+struct SnapshotParticles {
+  std::vector<std::int32_t> id, kind;
+  std::vector<double> position;  // 3 per point
+};
+
+SnapshotParticles read_snapshot(const std::filesystem::path& file) {
+  SnapshotParticles s;
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  EXPECT_GE(f, 0) << file;
+  const auto read = [&](const char* name, hid_t type, auto& out, std::size_t per_point) {
+    const hid_t set = H5Dopen2(f, name, H5P_DEFAULT);
+    const hid_t space = H5Dget_space(set);
+    out.resize(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
+    EXPECT_GE(H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), 0) << name;
+    (void)per_point;
+    H5Sclose(space);
+    H5Dclose(set);
+  };
+  read("id", H5T_NATIVE_INT32, s.id, 1);
+  read("kind", H5T_NATIVE_INT32, s.kind, 1);
+  read("position", H5T_NATIVE_DOUBLE, s.position, 3);
+  H5Fclose(f);
+  return s;
+}
+
+// Ids are unique, survive the re-sort (every 20 steps by default) and the openings: a particle
+// present at the start and the end keeps its id, vertices keep theirs, new particles take ids
+// above all earlier ones, and the snapshot's kind tells fluid (0), wall (1), velocity-opening (2)
+// and pressure-opening (3) vertices apart.
+TEST(FlowRun2D, ParticleIdsPersistThroughSortingAndOpenings) {
+  const auto dir = fresh_dir("ids_open");
+  ASSERT_EQ(run_flow_2d(parse_scene(kOpenChannel, "open.toml", {"output.fields=[\"kind\"]"}), {dir}), 0);
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir / "snapshots")) {
+    if (e.path().filename().string().starts_with("snap_")) files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  ASSERT_GE(files.size(), 3u);
+  const auto first = read_snapshot(files.front()), last = read_snapshot(files.back());
+  const auto n_kind = [](const SnapshotParticles& s, int k) { return std::count(s.kind.begin(), s.kind.end(), k); };
+  EXPECT_GT(n_kind(first, 0), 100);
+  EXPECT_GT(n_kind(first, 1), 30);  // the walls: 2 x 2 m at dr = 0.1
+  EXPECT_GT(n_kind(first, 2), 5);
+  EXPECT_GT(n_kind(first, 3), 5);
+  std::map<std::int32_t, std::pair<int, Vec2>> at_start;  // id -> kind, position
+  for (std::size_t a = 0; a < first.id.size(); ++a) {
+    EXPECT_TRUE(at_start.emplace(first.id[a], std::pair{first.kind[a], Vec2(first.position[3 * a], first.position[3 * a + 1])}).second);
+  }
+  const std::int32_t max_initial = at_start.rbegin()->first;
+  EXPECT_EQ(max_initial + 1, static_cast<std::int32_t>(first.id.size()));  // 0 .. n-1 at the start
+  std::set<std::int32_t> at_end;
+  std::size_t n_new = 0, n_kept_vertices = 0;
+  for (std::size_t a = 0; a < last.id.size(); ++a) {
+    EXPECT_TRUE(at_end.insert(last.id[a]).second) << "id " << last.id[a] << " twice";
+    const auto found = at_start.find(last.id[a]);
+    if (found == at_start.end()) {
+      EXPECT_GT(last.id[a], max_initial);
+      EXPECT_EQ(last.kind[a], 0);
+      ++n_new;
+      continue;
+    }
+    EXPECT_EQ(found->second.first, last.kind[a]) << "id " << last.id[a];
+    if (last.kind[a] != 0) {
+      ++n_kept_vertices;
+      EXPECT_EQ(found->second.second, Vec2(last.position[3 * a], last.position[3 * a + 1]));
+    }
+  }
+  EXPECT_GT(n_new, 50u);  // released at the inlet
+  EXPECT_EQ(n_kept_vertices, static_cast<std::size_t>(n_kind(first, 1) + n_kind(first, 2) + n_kind(first, 3)));
+  // the re-sort moved particles in the arrays: the ids are not in creation order any more
+  EXPECT_FALSE(std::is_sorted(last.id.begin(), last.id.end()));
+}
+
+TEST(FlowRun2D, DryRunWritesTheInitialSnapshotAndTheBoundaryAndStops) {
+  const auto dir = fresh_dir("dry_run");
+  FlowRunOptions options{dir};
+  options.dry_run = true;
+  ASSERT_EQ(run_flow_2d(parse_scene(kOpenChannel, "open.toml"), options), 0);
+  EXPECT_TRUE(std::filesystem::exists(dir / "snapshots" / "snap_00000000.h5"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "snapshots" / "boundary.h5"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "snapshots.xmf"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "checkpoint.h5"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "diagnostics.csv"));
+  std::ifstream in(dir / "summary.json");
+  const auto summary = nlohmann::json::parse(in);
+  EXPECT_EQ(summary.at("status"), "dry_run");
 }
 
 }  // namespace

@@ -149,6 +149,15 @@ TEST_F(RestartCheck, DamagedValuesAreRefusedNamingTheItem) {
                     s.integer.at("vertex_id")[a] = -1;
                   }),
                   "has no vertex particle");
+  EXPECT_CONTAINS(error_of([](FieldSet& s) { s.integer.at("id")[4] = s.integer.at("id")[2]; }),
+                  "is used twice");
+  EXPECT_CONTAINS(error_of([](FieldSet& s) { s.integer.at("id")[1] = -5; }),
+                  "particle id -5 is outside [0, next_id = ");
+  EXPECT_CONTAINS(error_of([](FieldSet& s) { s.counters.at("next_id") = 3; }),
+                  "is outside [0, next_id = 3)");
+  EXPECT_CONTAINS(error_of([](FieldSet& s) { s.counters.erase("next_id"); }),
+                  "no counter 'next_id'");
+  EXPECT_CONTAINS(error_of([](FieldSet& s) { s.integer.erase("id"); }), "no integer field 'id'");
 }
 
 // End to end: a run resumed from a damaged file or another scene's checkpoint stops with an

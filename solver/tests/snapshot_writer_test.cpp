@@ -317,5 +317,77 @@ TEST_F(SnapshotWriterTest, FieldNamesAreEscapedInTheIndex) {
   EXPECT_EQ(xmf.find("a<b"), std::string::npos);
 }
 
+std::string units_attribute(const fs::path& file, const char* dataset) {
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hid_t set = H5Dopen2(f, dataset, H5P_DEFAULT);
+  const hid_t attr = H5Aopen(set, "units", H5P_DEFAULT);
+  std::string value;
+  if (attr >= 0) {
+    const hid_t type = H5Aget_type(attr);
+    std::vector<char> text(H5Tget_size(type) + 1, '\0');
+    H5Aread(attr, type, text.data());
+    value = text.data();
+    H5Tclose(type);
+    H5Aclose(attr);
+  }
+  H5Dclose(set);
+  H5Fclose(f);
+  return value;
+}
+
+TEST_F(SnapshotWriterTest, UnitsAreDatasetAttributesAndIndexInformation) {
+  FieldSet fields = fields_2d(3);
+  fields.units = {{"position", "m"}, {"velocity", "m/s"}, {"pressure", "Pa"}};
+  SnapshotWriter(dir_).write(fields, 0.5, 2);
+  const fs::path file = dir_ / "snapshots" / "snap_00000002.h5";
+  EXPECT_EQ(units_attribute(file, "position"), "m");
+  EXPECT_EQ(units_attribute(file, "velocity"), "m/s");
+  EXPECT_EQ(units_attribute(file, "pressure"), "Pa");
+  EXPECT_EQ(units_attribute(file, "kind"), "");  // none given
+  const std::string xmf = text_of(dir_ / "snapshots.xmf");
+  EXPECT_NE(xmf.find("<Attribute Name=\"pressure\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+                     "          <Information Name=\"units\" Value=\"Pa\"/>"),
+            std::string::npos);
+  EXPECT_EQ(count_of(xmf, "<Information Name=\"units\""), 2u);  // velocity, pressure
+  // a resumed writer reads the units back from the file and keeps them in the index
+  SnapshotWriter resumed(dir_);
+  resumed.write(fields_2d(3), 1.0, 4);
+  EXPECT_EQ(count_of(text_of(dir_ / "snapshots.xmf"), "Value=\"m/s\""), 1u);
+}
+
+TEST_F(SnapshotWriterTest, BoundaryIsAPolylineGridBesideTheTimeSeries) {
+  SnapshotWriter writer(dir_);
+  SnapshotWriter::Boundary b;
+  b.vertex = {0.0, 0.0, 1.0, 0.0, 1.0, 1.0};
+  b.segment_vertices = {0, 1, 1, 2};
+  b.kind = {1, 3};
+  b.polyline = {0, 1};
+  writer.write_boundary(b);
+  writer.write(fields_2d(2), 0.0, 0);
+  const fs::path file = dir_ / "snapshots" / "boundary.h5";
+  std::vector<hsize_t> dims;
+  const auto position = read_dataset<double>(file, "position", H5T_NATIVE_DOUBLE, dims);
+  EXPECT_EQ(dims, (std::vector<hsize_t>{3, 3}));
+  EXPECT_EQ(position, (std::vector<double>{0, 0, 0, 1, 0, 0, 1, 1, 0}));
+  EXPECT_EQ(read_dataset<std::int32_t>(file, "segments", H5T_NATIVE_INT32, dims),
+            b.segment_vertices);
+  EXPECT_EQ(dims, (std::vector<hsize_t>{2, 2}));
+  EXPECT_EQ(read_dataset<std::int32_t>(file, "kind", H5T_NATIVE_INT32, dims), b.kind);
+  EXPECT_EQ(units_attribute(file, "position"), "m");
+  const std::string xmf = text_of(dir_ / "snapshots.xmf");
+  EXPECT_NE(xmf.find("<Grid Name=\"boundary\" GridType=\"Uniform\">"), std::string::npos);
+  EXPECT_NE(xmf.find("TopologyType=\"Polyline\" NumberOfElements=\"2\" NodesPerElement=\"2\""),
+            std::string::npos);
+  EXPECT_NE(xmf.find("Dimensions=\"2 2\" NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">"
+                     "snapshots/boundary.h5:/segments<"),
+            std::string::npos);
+  EXPECT_NE(xmf.find("<Attribute Name=\"kind\" AttributeType=\"Scalar\" Center=\"Cell\">"),
+            std::string::npos);
+  // outside the temporal collection: it closes before the boundary grid opens
+  EXPECT_LT(xmf.find("CollectionType=\"Temporal\""), xmf.find("Name=\"boundary\""));
+  b.kind.pop_back();
+  EXPECT_THROW(writer.write_boundary(b), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace sluice

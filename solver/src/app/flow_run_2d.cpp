@@ -30,27 +30,77 @@
 namespace sluice {
 namespace {
 
-FieldSet snapshot_fields(const Particles<2>& p, const std::vector<std::string>& names) {
+// What a snapshot's "kind" field says of a particle; numbered so that fluid stays 0, as in
+// ParticleKind, and a wall vertex 1. Checkpoints keep ParticleKind itself.
+enum class OutputKind : std::int32_t {
+  fluid = 0,
+  wall_vertex = 1,
+  velocity_opening_vertex = 2,  // an inlet, eqs (19)-(22)
+  pressure_opening_vertex = 3,  // an outlet, eqs (25)-(26)
+};
+
+std::int32_t output_kind(const Particles<2>& p, std::size_t a, const BoundaryMesh2D& mesh) {
+  if (p.kind[a] == ParticleKind::free) return static_cast<std::int32_t>(OutputKind::fluid);
+  const auto polyline = mesh.vertex_polyline[static_cast<std::size_t>(p.vertex_id[a])];
+  switch (mesh.polyline_kind[static_cast<std::size_t>(polyline)]) {
+    case BoundaryKind::velocity:
+      return static_cast<std::int32_t>(OutputKind::velocity_opening_vertex);
+    case BoundaryKind::pressure:
+      return static_cast<std::int32_t>(OutputKind::pressure_opening_vertex);
+    case BoundaryKind::wall:
+      break;
+  }
+  return static_cast<std::int32_t>(OutputKind::wall_vertex);
+}
+
+SnapshotWriter::Boundary boundary_for_snapshots(const BoundaryMesh2D& mesh) {
+  SnapshotWriter::Boundary b;
+  b.dimension = 2;
+  for (const auto& v : mesh.vertex) b.vertex.push_back(v.x()), b.vertex.push_back(v.y());
+  for (std::size_t s = 0; s < mesh.n_segments(); ++s) {
+    b.segment_vertices.push_back(mesh.segment_vertices[s][0]);
+    b.segment_vertices.push_back(mesh.segment_vertices[s][1]);
+    const auto kind = mesh.segment_kind[s];
+    b.kind.push_back(static_cast<std::int32_t>(
+        kind == BoundaryKind::velocity   ? OutputKind::velocity_opening_vertex
+        : kind == BoundaryKind::pressure ? OutputKind::pressure_opening_vertex
+                                         : OutputKind::wall_vertex));
+    b.polyline.push_back(mesh.segment_polyline[s]);
+  }
+  return b;
+}
+
+std::vector<double> pack(const std::vector<Vec2>& v) {
+  std::vector<double> out(2 * v.size());
+  for (std::size_t a = 0; a < v.size(); ++a) out[2 * a] = v[a].x(), out[2 * a + 1] = v[a].y();
+  return out;
+}
+
+// The fields of a snapshot: position and id always, the others as output.fields lists them, each
+// with its SI unit ("1" for a number without one).
+FieldSet snapshot_fields(const Particles<2>& p, const std::vector<std::string>& names,
+                         const BoundaryMesh2D& mesh) {
   FieldSet f;
   f.n_points = p.size();
   f.dimension = 2;
-  auto pack = [&](const std::vector<Vec2>& v) {
-    std::vector<double> out(2 * v.size());
-    for (std::size_t a = 0; a < v.size(); ++a) out[2 * a] = v[a].x(), out[2 * a + 1] = v[a].y();
-    return out;
-  };
-  auto ints = [&](auto const& v) { return std::vector<std::int32_t>(v.begin(), v.end()); };
   f.add_vector_field("position", pack(p.position));
+  f.units["position"] = "m";
+  f.add_integer_field("id", p.id);
+  f.units["id"] = "1";
   for (const auto& name : names) {
-    if (name == "velocity") f.add_vector_field(name, pack(p.velocity));
-    if (name == "pressure") f.add_scalar_field(name, p.pressure);
-    if (name == "gamma") f.add_scalar_field(name, p.gamma);
-    if (name == "volume") f.add_scalar_field(name, p.volume);
-    if (name == "free_surface") f.add_integer_field(name, ints(p.free_surface));
+    if (name == "velocity") f.add_vector_field(name, pack(p.velocity)), f.units[name] = "m/s";
+    if (name == "pressure") f.add_scalar_field(name, p.pressure), f.units[name] = "Pa";
+    if (name == "gamma") f.add_scalar_field(name, p.gamma), f.units[name] = "1";
+    if (name == "volume") f.add_scalar_field(name, p.volume), f.units[name] = "m^2";
+    if (name == "free_surface") {
+      f.add_integer_field(name, std::vector<std::int32_t>(p.free_surface.begin(), p.free_surface.end()));
+      f.units[name] = "1";
+    }
     if (name == "kind") {
       std::vector<std::int32_t> kind(p.size());
-      for (std::size_t a = 0; a < p.size(); ++a) kind[a] = static_cast<std::int32_t>(p.kind[a]);
+      for (std::size_t a = 0; a < p.size(); ++a) kind[a] = output_kind(p, a, mesh);
       f.add_integer_field(name, kind);
+      f.units[name] = "1";
     }
   }
   return f;
@@ -88,38 +138,39 @@ struct CsvColumn {
   const char* name;
   double value;
   int significant_digits;  // 17 for values read back exactly, 0 for integers
+  const char* unit;        // SI; "1" for counts and ratios; energies are per unit depth in 2-D
 };
 
 std::vector<CsvColumn> diagnostics_row(const DiagnosticsState& s, const StepReport& r) {
   const auto& e = r.energy;
-  return {{"step", static_cast<double>(s.step), 0},
-          {"time", s.time, 17},
-          {"dt", r.dt, 17},
-          {"kinetic_energy", e.kinetic, 17},
-          {"volume", s.volume, 17},
-          {"n_particles", static_cast<double>(s.n_particles), 0},
-          {"n_free_surface", static_cast<double>(r.n_free_surface), 0},
-          {"max_speed", s.max_speed, 17},
-          {"ppe_iterations", static_cast<double>(r.ppe.iterations), 0},
-          {"ppe_residual", r.ppe.relative_residual, 6},
-          {"seconds_neighbours", r.seconds.neighbours, 6},
-          {"seconds_operators", r.seconds.operators, 6},
-          {"seconds_ppe_assembly", r.seconds.ppe_assembly, 6},
-          {"seconds_ppe_solve", r.seconds.ppe_solve, 6},
-          {"seconds_step", s.step_seconds, 6},
-          {"n_held_off_walls", static_cast<double>(r.n_held_off_walls), 0},
-          {"ppe_solves", r.ppe_resolved ? 2.0 : 1.0, 0},
-          {"n_faster_than_bound", static_cast<double>(s.n_faster_than_bound), 0},
-          {"n_above_bound", static_cast<double>(s.n_above_bound), 0},
+  return {{"step", static_cast<double>(s.step), 0, "1"},
+          {"time", s.time, 17, "s"},
+          {"dt", r.dt, 17, "s"},
+          {"kinetic_energy", e.kinetic, 17, "J/m"},
+          {"volume", s.volume, 17, "m^2"},
+          {"n_particles", static_cast<double>(s.n_particles), 0, "1"},
+          {"n_free_surface", static_cast<double>(r.n_free_surface), 0, "1"},
+          {"max_speed", s.max_speed, 17, "m/s"},
+          {"ppe_iterations", static_cast<double>(r.ppe.iterations), 0, "1"},
+          {"ppe_residual", r.ppe.relative_residual, 6, "1"},
+          {"seconds_neighbours", r.seconds.neighbours, 6, "s"},
+          {"seconds_operators", r.seconds.operators, 6, "s"},
+          {"seconds_ppe_assembly", r.seconds.ppe_assembly, 6, "s"},
+          {"seconds_ppe_solve", r.seconds.ppe_solve, 6, "s"},
+          {"seconds_step", s.step_seconds, 6, "s"},
+          {"n_held_off_walls", static_cast<double>(r.n_held_off_walls), 0, "1"},
+          {"ppe_solves", r.ppe_resolved ? 2.0 : 1.0, 0, "1"},
+          {"n_faster_than_bound", static_cast<double>(s.n_faster_than_bound), 0, "1"},
+          {"n_above_bound", static_cast<double>(s.n_above_bound), 0, "1"},
           // the energy budget of the step (energy_budget.hpp), J per unit depth in 2-D
-          {"potential_energy", e.potential, 17},
-          {"work_viscous", e.work_viscous, 17},
-          {"work_body_force", e.work_body_force, 17},
-          {"work_pressure", e.work_pressure, 17},
-          {"energy_safeguard", e.safeguard, 17},
-          {"potential_advection", e.potential_advection, 17},
-          {"potential_shifting", e.potential_shifting, 17},
-          {"energy_openings", e.openings, 17}};
+          {"potential_energy", e.potential, 17, "J/m"},
+          {"work_viscous", e.work_viscous, 17, "J/m"},
+          {"work_body_force", e.work_body_force, 17, "J/m"},
+          {"work_pressure", e.work_pressure, 17, "J/m"},
+          {"energy_safeguard", e.safeguard, 17, "J/m"},
+          {"potential_advection", e.potential_advection, 17, "J/m"},
+          {"potential_shifting", e.potential_shifting, 17, "J/m"},
+          {"energy_openings", e.openings, 17, "J/m"}};
 }
 
 std::string csv_header(const std::vector<CsvColumn>& row) {
@@ -129,6 +180,16 @@ std::string csv_header(const std::vector<CsvColumn>& row) {
     line += c.name;
   }
   return line;
+}
+
+// diagnostics_units.json: {"column": "unit", ...} in the header's order, beside diagnostics.csv
+// (whose header stays plain names for numpy's genfromtxt(names=True)).
+std::string csv_units_json(const std::vector<CsvColumn>& row) {
+  std::string text = "{";
+  for (const auto& c : row) {
+    text += std::string(text.size() > 1 ? ",\n " : "\n ") + "\"" + c.name + "\": \"" + c.unit + "\"";
+  }
+  return text + "\n}\n";
 }
 
 std::string csv_values(const std::vector<CsvColumn>& row) {
@@ -160,9 +221,20 @@ struct Clock {
 };
 
 FieldSet checkpoint_state(const Particles<2>& p, const Clock& clock) {
-  FieldSet f = snapshot_fields(p, {"velocity", "pressure", "volume", "free_surface", "kind"});
-  std::vector<std::int32_t> vertex(p.vertex_id.begin(), p.vertex_id.end());
-  f.add_integer_field("vertex_id", vertex);
+  FieldSet f;
+  f.n_points = p.size();
+  f.dimension = 2;
+  f.add_vector_field("position", pack(p.position));
+  f.add_vector_field("velocity", pack(p.velocity));
+  f.add_scalar_field("pressure", p.pressure);
+  f.add_scalar_field("volume", p.volume);
+  f.add_integer_field("free_surface", std::vector<std::int32_t>(p.free_surface.begin(), p.free_surface.end()));
+  std::vector<std::int32_t> kind(p.size());
+  for (std::size_t a = 0; a < p.size(); ++a) kind[a] = static_cast<std::int32_t>(p.kind[a]);
+  f.add_integer_field("kind", kind);
+  f.add_integer_field("vertex_id", std::vector<std::int32_t>(p.vertex_id.begin(), p.vertex_id.end()));
+  f.add_integer_field("id", p.id);
+  f.counters["next_id"] = p.next_id;
   f.scalars["time"] = clock.time;
   f.scalars["next_output"] = clock.next_output;
   f.scalars["next_checkpoint"] = clock.next_checkpoint;
@@ -178,7 +250,7 @@ void restore_state(Particles<2>& p, Clock& clock, const FieldSet& f, const std::
     }
   };
   for (const char* name : {"position", "velocity", "pressure", "volume"}) need(name, false);
-  for (const char* name : {"kind", "vertex_id", "free_surface"}) need(name, true);
+  for (const char* name : {"kind", "vertex_id", "free_surface", "id"}) need(name, true);
   p = Particles<2>{};
   for (std::size_t a = 0; a < n; ++a) {
     const auto kind = static_cast<ParticleKind>(f.integer.at("kind")[a]);
@@ -187,7 +259,9 @@ void restore_state(Particles<2>& p, Clock& clock, const FieldSet& f, const std::
     p.velocity[a] = Vec2(f.real.at("velocity")[2 * a], f.real.at("velocity")[2 * a + 1]);
     p.pressure[a] = f.real.at("pressure")[a];
     p.free_surface[a] = static_cast<std::uint8_t>(f.integer.at("free_surface")[a]);
+    p.id[a] = f.integer.at("id")[a];
   }
+  p.next_id = f.counters.at("next_id");
   clock.time = f.scalars.at("time");
   clock.next_output = f.scalars.at("next_output");
   clock.next_checkpoint = f.scalars.at("next_checkpoint");
@@ -287,12 +361,26 @@ int run_flow_2d(const Scene& scene, const FlowRunOptions& options) {
     }
   }
   SnapshotWriter snapshots(out);
+  snapshots.write_boundary(boundary_for_snapshots(disc.mesh));
+  if (options.dry_run) {
+    // the initial state and the boundary, to look at before the run; nothing is computed
+    snapshots.write(snapshot_fields(p, flow.output.fields, disc.mesh), clock.time, clock.step);
+    std::size_t n_free = 0;
+    for (auto k : p.kind) n_free += k == ParticleKind::free;
+    write_run_summary(out / "summary.json", "dry_run", scene.source, cost,
+                      {{"dr", dr}, {"h", h}, {"n_particles", static_cast<double>(p.size())},
+                       {"n_free", static_cast<double>(n_free)},
+                       {"n_boundary_segments", static_cast<double>(disc.mesh.n_segments())}},
+                      {{"command", "run --dry-run"}});
+    return 0;
+  }
   ProbeWriter probes(flow.probes, out, options.restart);
   std::FILE* diag = std::fopen((out / "diagnostics.csv").c_str(), options.restart ? "a" : "w");
   if (!diag) throw std::runtime_error("cannot write " + (out / "diagnostics.csv").string());
   if (!options.restart) {
     std::fprintf(diag, "%s\n", csv_header(diagnostics_row({}, StepReport{})).c_str());
-    snapshots.write(snapshot_fields(p, flow.output.fields), clock.time, clock.step);
+    std::ofstream(out / "diagnostics_units.json") << csv_units_json(diagnostics_row({}, StepReport{}));
+    snapshots.write(snapshot_fields(p, flow.output.fields, disc.mesh), clock.time, clock.step);
     probes.write(disc, clock.time);
     clock.next_output = flow.output.interval;
   }
@@ -448,7 +536,7 @@ int run_flow_2d(const Scene& scene, const FlowRunOptions& options) {
             throw std::runtime_error("cannot write the time series: " +
                                      std::string(std::strerror(errno)));
         }
-        snapshots.write(snapshot_fields(p, flow.output.fields), clock.time, clock.step);
+        snapshots.write(snapshot_fields(p, flow.output.fields, disc.mesh), clock.time, clock.step);
         clock.next_output += flow.output.interval;
       }
       if (clock.time >= clock.next_checkpoint - eps) {

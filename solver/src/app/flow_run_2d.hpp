@@ -26,6 +26,8 @@ struct FlowRunOptions {
   std::filesystem::path out_dir;
   bool restart = false;   // continue from out_dir/checkpoint.h5
   bool progress = false;  // a progress line on stderr
+  // write the initial particles and the boundary as snapshot 0 and a summary, then stop
+  bool dry_run = false;
 };
 
 // Returns the process exit status: 0 done, 3 failed during the run, 4 interrupted.

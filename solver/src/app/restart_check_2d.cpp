@@ -1,6 +1,7 @@
 // Checkpoint validation on restart; see restart_check_2d.hpp.
 #include "restart_check_2d.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <limits>
@@ -72,6 +73,19 @@ void check_restart_state_2d(const FieldSet& f, const Scene& scene, const Boundar
   const auto& kind = integer("kind");
   const auto& vertex_id = integer("vertex_id");
   const auto& free_surface = integer("free_surface");
+  const auto& id = integer("id");
+  const auto next_id = f.counters.find("next_id");
+  if (next_id == f.counters.end()) fail("no counter 'next_id'");
+  // ids are unique and below next_id (particles.hpp): a duplicate would merge two pathlines
+  std::vector<std::int32_t> sorted_ids(id.begin(), id.end());
+  std::sort(sorted_ids.begin(), sorted_ids.end());
+  if (!sorted_ids.empty() && (sorted_ids.front() < 0 || sorted_ids.back() >= next_id->second)) {
+    fail("particle id " + std::to_string(sorted_ids.front() < 0 ? sorted_ids.front() : sorted_ids.back()) +
+         " is outside [0, next_id = " + std::to_string(next_id->second) + ")");
+  }
+  if (const auto twin = std::adjacent_find(sorted_ids.begin(), sorted_ids.end()); twin != sorted_ids.end()) {
+    fail("particle id " + std::to_string(*twin) + " is used twice");
+  }
 
   // Free particles stay within the boundaries' box (one period in a periodic direction), give or
   // take a support; a wider margin than the domain needs, but a particle of another scene is far.

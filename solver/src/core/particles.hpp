@@ -1,9 +1,17 @@
 // Particles as a struct of arrays (seed paper section 3): free particles a in F and vertex
 // particles v in V together form the set P over which the SPH sums run.
+//
+// Each particle has a persistent id: push_back hands out next_id and increments it, so ids follow
+// the order of creation (the initial free particles, then the vertices, then what the openings
+// create), are never reused after a particle leaves, and travel with the particle through
+// reorder() and keep(). Snapshots write it for pathlines; checkpoints keep ids and next_id, so a
+// restart gives the ids of the uninterrupted run.
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <span>
+#include <stdexcept>
 #include <vector>
 
 #include "vec.hpp"
@@ -22,6 +30,8 @@ struct Particles {
   std::vector<Vec<Dim>> velocity;
   std::vector<double> pressure;
   std::vector<std::uint8_t> free_surface;  // 1 where the position divergence marks the surface
+  std::vector<std::int32_t> id;            // persistent, unique over the run (see above)
+  std::int64_t next_id = 0;                // the id of the next particle created
 
   std::size_t size() const { return position.size(); }
 
@@ -34,6 +44,11 @@ struct Particles {
     velocity.push_back(Vec<Dim>::Zero());
     pressure.push_back(0.0);
     free_surface.push_back(0);
+    // int32 ids, as the output files store them: 2^31 - 1 creations per run
+    if (next_id > std::numeric_limits<std::int32_t>::max()) {
+      throw std::overflow_error("particle ids exhausted: 2^31 - 1 particles created in one run");
+    }
+    id.push_back(static_cast<std::int32_t>(next_id++));
   }
 
   // Keeps the particles listed (in that order) and drops the others.
@@ -41,7 +56,7 @@ struct Particles {
     reorder(order);
     const std::size_t n = order.size();
     position.resize(n), volume.resize(n), gamma.resize(n), kind.resize(n), vertex_id.resize(n);
-    velocity.resize(n), pressure.resize(n), free_surface.resize(n);
+    velocity.resize(n), pressure.resize(n), free_surface.resize(n), id.resize(n);
   }
 
   // new[i] = old[order[i]]
@@ -58,6 +73,7 @@ struct Particles {
     permute(velocity);
     permute(pressure);
     permute(free_surface);
+    permute(id);
   }
 };
 

@@ -27,7 +27,9 @@ using namespace hdf5;
 namespace fs = std::filesystem;
 
 constexpr const char* kFormat = "sluice checkpoint";
-constexpr std::int32_t kFormatVersion = 2;
+// 3: particle ids ("id", counter "next_id"); format 2 had none and is refused with a message
+// (ids assigned afresh would differ from the uninterrupted run's).
+constexpr std::int32_t kFormatVersion = 3;
 // A file claiming more points is refused before its datasets are read (particle indices are int).
 constexpr std::uint64_t kMaxPoints = 2147483647;
 constexpr std::size_t kMaxStringBytes = 4096;
@@ -350,9 +352,12 @@ FieldSet read_checkpoint(const fs::path& file) {
   const auto version =
       reader.read_attribute<std::int32_t>(root, "format_version", H5T_NATIVE_INT32, H5T_INTEGER);
   if (version != kFormatVersion) {
-    reader.fail("attribute format_version", std::to_string(version) +
-                                                " is not supported (this build reads " +
-                                                std::to_string(kFormatVersion) + ")");
+    reader.fail("attribute format_version",
+                std::to_string(version) + " is not supported (this build reads " +
+                    std::to_string(kFormatVersion) +
+                    (version < kFormatVersion
+                         ? "; format 2 and older carry no particle ids: rerun from the start)"
+                         : ")"));
   }
 
   FieldSet state;

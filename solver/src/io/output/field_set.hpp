@@ -24,6 +24,9 @@ struct FieldSet {
   std::map<std::string, std::vector<std::int32_t>> integer;
   std::map<std::string, double> scalars;         // time, dt, ...
   std::map<std::string, std::int64_t> counters;  // step, ...
+  // The SI unit of a field, by name ("m/s", "Pa", "1" for a number without one); snapshots write
+  // it as the dataset's "units" attribute and in the XDMF index. Optional per field.
+  std::map<std::string, std::string> units;
 
   // Each adds or replaces a field and throws std::invalid_argument, naming the field, when the
   // size does not match n_points (and dimension, for a vector).

@@ -69,6 +69,35 @@ void write_dataset(hid_t loc, const std::string& name, hid_t file_type, hid_t me
   if (count > 0) checked(H5Dwrite(set.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), what);
 }
 
+void write_units(hid_t file, const std::string& dataset, const std::string& units,
+                 const std::string& where) {
+  if (units.empty()) return;
+  const std::string what = where + ": cannot write the units of " + dataset;
+  const Hid set = checked(H5Dopen2(file, dataset.c_str(), H5P_DEFAULT), H5Dclose, what);
+  const Hid type = checked(H5Tcopy(H5T_C_S1), H5Tclose, what);
+  checked(H5Tset_size(type.get(), units.size() + 1), what);
+  write_attribute(set.get(), "units", type.get(), type.get(), units.c_str(), what);
+}
+
+// The "units" attribute of a dataset, or "" where it has none (or not a short fixed string).
+std::string read_units(hid_t set) {
+  if (H5Aexists(set, "units") <= 0) return "";
+  const Hid attr(H5Aopen(set, "units", H5P_DEFAULT), H5Aclose);
+  if (attr.get() < 0) return "";
+  const Hid stored(H5Aget_type(attr.get()), H5Tclose);
+  if (stored.get() < 0 || H5Tget_class(stored.get()) != H5T_STRING ||
+      H5Tis_variable_str(stored.get()) != 0) {
+    return "";
+  }
+  const std::size_t size = H5Tget_size(stored.get());
+  if (size == 0 || size > 256) return "";
+  std::vector<char> text(size + 1, '\0');
+  const Hid type(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(type.get(), size + 1);
+  if (H5Aread(attr.get(), type.get(), text.data()) < 0) return "";
+  return text.data();
+}
+
 SnapshotWriter::Record write_snapshot_file(const fs::path& path, const FieldSet& fields,
                                            double time, std::int64_t step) {
   const std::string where = "snapshot " + path.string();
@@ -91,13 +120,18 @@ SnapshotWriter::Record write_snapshot_file(const fs::path& path, const FieldSet&
   write_dataset(file.get(), kConnectivity, H5T_STD_I32LE, H5T_NATIVE_INT32, {n},
                 connectivity.data(), connectivity.size(), where);
 
+  const auto units_of = [&](const std::string& name) {
+    const auto found = fields.units.find(name);
+    return found == fields.units.end() ? std::string() : found->second;
+  };
   std::vector<double> padded;
   for (const auto& [name, values] : fields.real) {
     const int c = fields.components.at(name);
     if (c == 1) {
       write_dataset(file.get(), name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n}, values.data(),
                     values.size(), where);
-      record.fields.push_back({name, 1, false});
+      write_units(file.get(), name, units_of(name), where);
+      record.fields.push_back({name, 1, false, units_of(name)});
       continue;
     }
     const double* data = values.data();
@@ -111,12 +145,14 @@ SnapshotWriter::Record write_snapshot_file(const fs::path& path, const FieldSet&
     }
     write_dataset(file.get(), name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n, 3}, data,
                   3 * fields.n_points, where);
-    record.fields.push_back({name, 3, false});
+    write_units(file.get(), name, units_of(name), where);
+    record.fields.push_back({name, 3, false, units_of(name)});
   }
   for (const auto& [name, values] : fields.integer) {
     write_dataset(file.get(), name, H5T_STD_I32LE, H5T_NATIVE_INT32, {n}, values.data(),
                   values.size(), where);
-    record.fields.push_back({name, 1, true});
+    write_units(file.get(), name, units_of(name), where);
+    record.fields.push_back({name, 1, true, units_of(name)});
   }
   checked(file.close(), where + ": cannot finish writing");
 
@@ -180,7 +216,7 @@ SnapshotWriter::Record read_record(const fs::path& path, std::int64_t step) {
       continue;
     }
     has_position = has_position || (name == kPosition && rank == 2);
-    record.fields.push_back({name, rank == 2 ? 3 : 1, is_integer});
+    record.fields.push_back({name, rank == 2 ? 3 : 1, is_integer, read_units(set.get())});
   }
   if (!has_connectivity || !has_position) {
     throw std::runtime_error(where + ": no connectivity or position");
@@ -223,13 +259,37 @@ std::string exact_number(double x) {
 
 void write_data_item(std::ostream& out, const std::string& indent, const std::string& file,
                      const std::string& name, std::size_t n, int components, bool integer) {
-  out << indent << "<DataItem Dimensions=\"" << n << (components > 1 ? " 3" : "")
+  out << indent << "<DataItem Dimensions=\"" << n
+      << (components > 1 ? " " + std::to_string(components) : "")
       << "\" NumberType=\"" << (integer ? "Int" : "Float") << "\" Precision=\"" << (integer ? 4 : 8)
       << "\" Format=\"HDF\">snapshots/" << xml_escape(file) << ":/" << xml_escape(name)
       << "</DataItem>\n";
 }
 
-std::string index_text(const std::map<std::int64_t, SnapshotWriter::Record>& records) {
+constexpr const char* kBoundaryFile = "boundary.h5";
+
+// The boundary grid: segments as 2-node polylines, kind and polyline per segment.
+void write_boundary_grid(std::ostream& out, std::size_t n_vertices, std::size_t n_segments) {
+  out << "    <Grid Name=\"boundary\" GridType=\"Uniform\">\n"
+      << "      <Topology TopologyType=\"Polyline\" NumberOfElements=\"" << n_segments
+      << "\" NodesPerElement=\"2\">\n";
+  write_data_item(out, "        ", kBoundaryFile, "segments", n_segments, 2, true);
+  out << "      </Topology>\n"
+      << "      <Geometry GeometryType=\"XYZ\">\n";
+  write_data_item(out, "        ", kBoundaryFile, kPosition, n_vertices, 3, false);
+  out << "      </Geometry>\n";
+  for (const char* name : {"kind", "polyline"}) {
+    out << "      <Attribute Name=\"" << name
+        << "\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
+        << "        <Information Name=\"units\" Value=\"1\"/>\n";
+    write_data_item(out, "        ", kBoundaryFile, name, n_segments, 1, true);
+    out << "      </Attribute>\n";
+  }
+  out << "    </Grid>\n";
+}
+
+std::string index_text(const std::map<std::int64_t, SnapshotWriter::Record>& records,
+                       const std::optional<std::pair<std::size_t, std::size_t>>& boundary) {
   std::ostringstream out;
   out << "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
       << "<Xdmf Version=\"3.0\">\n"
@@ -251,13 +311,18 @@ std::string index_text(const std::map<std::int64_t, SnapshotWriter::Record>& rec
       if (field.name == kPosition) continue;
       out << "        <Attribute Name=\"" << xml_escape(field.name) << "\" AttributeType=\""
           << (field.components > 1 ? "Vector" : "Scalar") << "\" Center=\"Node\">\n";
+      if (!field.units.empty()) {
+        out << "          <Information Name=\"units\" Value=\"" << xml_escape(field.units)
+            << "\"/>\n";
+      }
       write_data_item(out, "          ", file, field.name, n, field.components, field.integer);
       out << "        </Attribute>\n";
     }
     out << "      </Grid>\n";
   }
-  out << "    </Grid>\n"
-      << "  </Domain>\n"
+  out << "    </Grid>\n";
+  if (boundary) write_boundary_grid(out, boundary->first, boundary->second);
+  out << "  </Domain>\n"
       << "</Xdmf>\n";
   return out.str();
 }
@@ -308,8 +373,6 @@ void SnapshotWriter::write(const FieldSet& fields, double time, std::int64_t ste
   const std::string name = snapshot_name(step);
   const fs::path file = dir / name;
   const fs::path tmp = dir / (name + ".tmp");
-  const fs::path index = out_dir_ / "snapshots.xmf";
-  const fs::path index_tmp = out_dir_ / "snapshots.xmf.tmp";
   const QuietHdf5 quiet;
   try {
     Record record = write_snapshot_file(tmp, fields, time, step);
@@ -317,20 +380,83 @@ void SnapshotWriter::write(const FieldSet& fields, double time, std::int64_t ste
     commit(tmp, file, "snapshot");
     records_.erase(records_.lower_bound(step), records_.end());
     records_[step] = std::move(record);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw;
+  }
+  write_index();
+}
 
+void SnapshotWriter::write_index() const {
+  const fs::path index = out_dir_ / "snapshots.xmf";
+  const fs::path index_tmp = out_dir_ / "snapshots.xmf.tmp";
+  try {
     {
       std::ofstream out(index_tmp, std::ios::binary | std::ios::trunc);
-      out << index_text(records_);
+      out << index_text(records_, boundary_);
       out.close();
       if (!out) throw std::runtime_error("snapshot: cannot write " + index_tmp.string());
     }
     commit(index_tmp, index, "snapshot");
   } catch (...) {
     std::error_code ec;
-    fs::remove(tmp, ec);
     fs::remove(index_tmp, ec);
     throw;
   }
+}
+
+void SnapshotWriter::write_boundary(const Boundary& b) {
+  if (b.dimension != 2 && b.dimension != 3) {
+    throw std::invalid_argument("snapshot boundary: dimension " + std::to_string(b.dimension));
+  }
+  const std::size_t n_vertices = b.vertex.size() / static_cast<std::size_t>(b.dimension);
+  const std::size_t n_segments = b.segment_vertices.size() / 2;
+  if (b.vertex.size() != n_vertices * static_cast<std::size_t>(b.dimension) ||
+      b.segment_vertices.size() != 2 * n_segments || b.kind.size() != n_segments ||
+      b.polyline.size() != n_segments) {
+    throw std::invalid_argument("snapshot boundary: inconsistent sizes");
+  }
+  for (const auto v : b.segment_vertices) {
+    if (v < 0 || static_cast<std::size_t>(v) >= n_vertices) {
+      throw std::invalid_argument("snapshot boundary: segment vertex " + std::to_string(v) +
+                                  " outside [0, " + std::to_string(n_vertices) + ")");
+    }
+  }
+  const fs::path file = out_dir_ / "snapshots" / kBoundaryFile;
+  const fs::path tmp = out_dir_ / "snapshots" / (std::string(kBoundaryFile) + ".tmp");
+  const std::string where = "snapshot " + file.string();
+  const QuietHdf5 quiet;
+  try {
+    Hid h5 = checked(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
+                     where + ": cannot create");
+    std::vector<double> padded(3 * n_vertices, 0.0);
+    for (std::size_t v = 0; v < n_vertices; ++v) {
+      for (int d = 0; d < b.dimension; ++d) {
+        padded[3 * v + static_cast<std::size_t>(d)] =
+            b.vertex[static_cast<std::size_t>(b.dimension) * v + static_cast<std::size_t>(d)];
+      }
+    }
+    const hsize_t nv = n_vertices, ns = n_segments;
+    write_dataset(h5.get(), kPosition, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {nv, 3}, padded.data(),
+                  padded.size(), where);
+    write_units(h5.get(), kPosition, "m", where);
+    write_dataset(h5.get(), "segments", H5T_STD_I32LE, H5T_NATIVE_INT32, {ns, 2},
+                  b.segment_vertices.data(), b.segment_vertices.size(), where);
+    write_dataset(h5.get(), "kind", H5T_STD_I32LE, H5T_NATIVE_INT32, {ns}, b.kind.data(),
+                  b.kind.size(), where);
+    write_dataset(h5.get(), "polyline", H5T_STD_I32LE, H5T_NATIVE_INT32, {ns}, b.polyline.data(),
+                  b.polyline.size(), where);
+    for (const char* name : {"segments", "kind", "polyline"}) write_units(h5.get(), name, "1", where);
+    checked(h5.close(), where + ": cannot finish writing");
+    commit(tmp, file, "snapshot");
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw;
+  }
+  boundary_ = std::pair{n_vertices, n_segments};
+  write_index();
 }
 
 }  // namespace sluice

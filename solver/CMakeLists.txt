@@ -73,6 +73,7 @@ target_link_libraries(sluice_linear PUBLIC sluice_spec PRIVATE ${UMFPACK_LIBRARY
 
 add_library(sluice_scene
   src/io/scene/scene.cpp
+  src/io/scene/scene_keys.cpp
 )
 target_include_directories(sluice_scene PUBLIC src/io/scene)
 target_link_libraries(sluice_scene PUBLIC sluice_spec PRIVATE tomlplusplus::tomlplusplus)
@@ -128,6 +129,7 @@ add_executable(sluice_unit_tests
   tests/lattice_fill_2d_test.cpp
   tests/linear_solver_test.cpp
   tests/scene_test.cpp
+  tests/scene_keys_test.cpp
   tests/resource_estimate_test.cpp
   tests/run_summary_test.cpp
   tests/usaw_operators_test.cpp

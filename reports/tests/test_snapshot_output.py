@@ -3,7 +3,7 @@ where pvpython is installed, and otherwise every DataItem it names exists in its
 declared dimensions and number type; each field carries its SI unit (HDF5 attribute and XDMF
 Information); particles have persistent ids and kind codes that tell fluid, wall, velocity-opening
 and pressure-opening vertices apart; the boundary is its own grid of segments; `sluice run
---dry-run` writes the initial state and stops."""
+--dry-run` writes the initial state and stops; `sluice keys` lists every scene key."""
 
 import json
 import os
@@ -142,6 +142,19 @@ def test_dry_run_with_restart_or_bad_input_is_refused_with_status_2(tmp_path):
     assert proc.returncode == 2
     assert "channel.toml" in proc.stderr and "numerics.dr" in proc.stderr and "-1" in proc.stderr
     assert not (out / "snapshots" / "snap_00000000.h5").exists()
+
+
+def test_keys_lists_every_key_with_type_default_range_unit_and_meaning():
+    proc = sluice("keys", "--format", "json")
+    assert proc.returncode == 0, proc.stderr
+    keys = json.loads(proc.stdout)
+    assert {"numerics.dr", "boundary[].kind", "pressure.tolerance", "probe[].n_points"} <= {k["key"] for k in keys}
+    for k in keys:
+        assert set(k) == {"key", "type", "default", "range", "unit", "meaning"}
+        assert k["type"] and k["default"] and k["meaning"], k
+    markdown = sluice("keys").stdout
+    assert markdown in (ROOT / "README.md").read_text(encoding="utf-8")
+    assert sluice("keys", "--format", "xml").returncode == 2
 
 
 def test_diagnostics_units_name_every_column_in_order(open_run):

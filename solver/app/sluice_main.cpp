@@ -3,6 +3,7 @@
 //       (--dry-run: the initial particles and the boundary as snapshot 0, the resource estimate
 //       on stdout and in OUT/resource_estimate.txt, then exit 0)
 //   sluice operators SCENE --out DIR [--set key=value ...] [--force]         USAW operator check
+//   sluice keys [--format md|json]   every scene key: type, default, range, unit, meaning
 //   sluice version   (or sluice --version)
 // Exit status: 0 done; 2 bad input (scene, --set, --out, checkpoint), one message naming the
 // file, key and value; 3 a run that failed (PPE divergence, NaN, a particle leaving the domain,
@@ -23,6 +24,7 @@
 #include "resource_estimate.hpp"
 #include "run_summary.hpp"
 #include "scene.hpp"
+#include "scene_keys.hpp"
 #include "sluice/version.hpp"
 
 namespace {
@@ -56,6 +58,11 @@ int main(int argc, char** argv) {
                                         SLUICE_BUILD_TYPE + ")");
 
   auto* version = app.add_subcommand("version", "print the version and build");
+  auto* keys = app.add_subcommand(
+      "keys", "print every scene key with its type, default, range, unit and meaning");
+  std::string keys_format = "md";
+  keys->add_option("--format", keys_format, "md (a Markdown table) or json")
+      ->check(CLI::IsMember({"md", "json"}));
   auto* operators = app.add_subcommand(
       "operators", "evaluate the USAW operators on a manufactured field (verification)");
   auto* run = app.add_subcommand("run", "run a flow scene to its end time");
@@ -87,6 +94,10 @@ int main(int argc, char** argv) {
   if (version->parsed()) {
     std::cout << "sluice " << sluice::kVersion << " (" << SLUICE_CXX_COMPILER << ", "
               << SLUICE_BUILD_TYPE << ")\n";
+    return 0;
+  }
+  if (keys->parsed()) {
+    std::cout << (keys_format == "json" ? sluice::scene_keys_json() : sluice::scene_keys_markdown());
     return 0;
   }
   const sluice::RunCost cost;

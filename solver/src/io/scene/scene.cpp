@@ -10,10 +10,12 @@
 #include <limits>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "fnv1a.hpp"
 #include "format.hpp"
 #include "input_error.hpp"
+#include "scene_keys.hpp"
 
 namespace sluice {
 namespace {
@@ -85,15 +87,26 @@ class TableReader {
     throw InputError(file_ + ": key '" + key_path(key) + "' " + what);
   }
 
-  bool has(const std::string& key) {
+  // Notes that the key was asked for; a key the table of scene_keys.cpp lacks is a bug of the
+  // reader (it would be undocumented), not bad input.
+  void ask(const std::string& key) {
+    const std::string pattern = scene_key_pattern(key_path(key));
+    if (!find_scene_key(pattern)) {
+      throw std::logic_error("scene reader: key '" + pattern +
+                             "' is not in the key table (solver/src/io/scene/scene_keys.cpp)");
+    }
     used_.insert(key);
+  }
+
+  bool has(const std::string& key) {
+    ask(key);
     return table_.contains(key);
   }
 
   bool is_array(const std::string& key) const { return table_.get_as<toml::array>(key) != nullptr; }
 
   double number(const std::string& key, std::optional<double> fallback = std::nullopt) {
-    used_.insert(key);
+    ask(key);
     const toml::node* node = table_.get(key);
     if (!node) {
       if (!fallback) fail(key, "is missing");
@@ -118,7 +131,7 @@ class TableReader {
   }
 
   int64_t integer(const std::string& key, std::optional<int64_t> fallback = std::nullopt) {
-    used_.insert(key);
+    ask(key);
     const toml::node* node = table_.get(key);
     if (!node) {
       if (!fallback) fail(key, "is missing");
@@ -141,7 +154,7 @@ class TableReader {
   }
 
   bool boolean(const std::string& key, bool fallback) {
-    used_.insert(key);
+    ask(key);
     const toml::node* node = table_.get(key);
     if (!node) {
       table_.insert_or_assign(key, fallback);
@@ -152,7 +165,7 @@ class TableReader {
   }
 
   std::string string(const std::string& key, std::optional<std::string> fallback = std::nullopt) {
-    used_.insert(key);
+    ask(key);
     const toml::node* node = table_.get(key);
     if (!node) {
       if (!fallback) fail(key, "is missing");
@@ -164,7 +177,7 @@ class TableReader {
   }
 
   Vec2 point(const std::string& key, std::optional<Vec2> fallback = std::nullopt) {
-    used_.insert(key);
+    ask(key);
     const toml::node* node = table_.get(key);
     if (!node) {
       if (!fallback) fail(key, "is missing");
@@ -175,7 +188,7 @@ class TableReader {
   }
 
   std::vector<Vec2> points(const std::string& key) {
-    used_.insert(key);
+    ask(key);
     const toml::array* array = table_.get_as<toml::array>(key);
     if (!array) fail(key, table_.contains(key) ? "must be an array of [x, y] points" : "is missing");
     std::vector<Vec2> out;
@@ -192,7 +205,7 @@ class TableReader {
   }
 
   std::vector<std::string> strings(const std::string& key, const std::vector<std::string>& fallback) {
-    used_.insert(key);
+    ask(key);
     const toml::node* node = table_.get(key);
     if (!node) {
       toml::array a;
@@ -219,7 +232,7 @@ class TableReader {
   }
 
   toml::table* subtable(const std::string& key) {
-    used_.insert(key);
+    ask(key);
     toml::node* node = table_.get(key);
     if (!node) return nullptr;
     if (!node->is_table()) fail(key, "must be a table, got " + describe(*node));
@@ -227,7 +240,7 @@ class TableReader {
   }
 
   toml::array* table_array(const std::string& key) {
-    used_.insert(key);
+    ask(key);
     toml::node* node = table_.get(key);
     if (!node) return nullptr;
     if (!node->is_array_of_tables()) fail(key, "must be an array of tables ([[" + key + "]])");

@@ -1,0 +1,223 @@
+// The scene key table; see scene_keys.hpp. A key added to the reader is added here, in the order
+// a scene file lists it, or the reader throws std::logic_error the first time it asks for it.
+#include "scene_keys.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <sstream>
+
+namespace sluice {
+namespace {
+
+constexpr SceneKey kKeys[] = {
+    {"title", "string", "\"\"", "", "", "free text, written to the summary"},
+    {"dimension", "integer", "2", "2", "1", "space dimension (only 2 so far)"},
+    {"numerics", "table", "required", "", "", "the discretisation"},
+    {"numerics.dr", "number", "required", "> 0", "m", "particle spacing"},
+    {"numerics.h_over_dr", "number", "2.0", "[1, 8]", "1", "smoothing length h over dr"},
+    {"lattice", "table", "{}", "", "", "the lattice the fluid regions are filled on"},
+    {"lattice.origin", "point", "none", "", "m",
+     "a lattice point; default: the lower-left corner of the fluid regions' box"},
+    {"lattice.perturbation", "number", "0.0", "[0, 0.25]", "dr",
+     "random displacement of the lattice points, as a fraction of dr"},
+    {"lattice.seed", "integer", "1", ">= 0", "1", "seed of the perturbation"},
+    {"boundary", "array of tables", "required", ">= 1 entry", "",
+     "boundary polylines; fluid to the left of the point order (outer wall counter-clockwise, "
+     "obstacle clockwise)"},
+    {"boundary[].name", "string", "required", "no commas, quotes or control characters", "",
+     "names the boundary in messages and mass_ledger.csv"},
+    {"boundary[].kind", "string", "\"wall\"", "wall, velocity, pressure", "",
+     "a wall, or an opening with a prescribed velocity (inlet) or pressure (outlet)"},
+    {"boundary[].profile", "string", "\"uniform\"", "uniform, parabolic, solitary", "",
+     "velocity opening: the profile of the inflow velocity (solitary: eqs 32-33)"},
+    {"boundary[].speed", "number or [[t, speed], ...]", "required", "finite; times increasing",
+     "m/s", "velocity opening (uniform, parabolic): inward normal speed or its mean, or a time table"},
+    {"boundary[].amplitude", "number", "required", "> 0, < depth", "m",
+     "velocity opening, profile = solitary: wave amplitude"},
+    {"boundary[].depth", "number", "required", "> 0", "m",
+     "velocity opening, profile = solitary: still-water depth"},
+    {"boundary[].condition", "string", "\"constant\"", "constant, hydrostatic, bernoulli, radiative",
+     "", "pressure opening: the prescribed pressure (bernoulli: -rho v^2 / 2; radiative: Orlanski)"},
+    {"boundary[].pressure", "number", "0.0", "finite", "Pa",
+     "pressure opening, condition = constant: the pressure; radiative: the initial pressure"},
+    {"boundary[].level", "number", "required", "finite", "m",
+     "pressure opening, condition = hydrostatic: free-surface elevation along -g"},
+    {"boundary[].celerity", "number", "required", "> 0", "m/s",
+     "pressure opening, condition = radiative: celerity C of eq. (23)"},
+    {"boundary[].refine", "boolean", "true", "", "",
+     "split segments to about dr; false: segments must be at most 1.5 dr"},
+    {"boundary[].shape", "string", "\"polyline\"", "polyline, box", "", "how the points are given"},
+    {"boundary[].min", "point", "required", "", "m", "shape = box: lower-left corner"},
+    {"boundary[].max", "point", "required", "> min", "m", "shape = box: upper-right corner"},
+    {"boundary[].points", "array of points", "required", "", "m", "shape = polyline: the points"},
+    {"boundary[].closed", "boolean", "false", "", "", "shape = polyline: joins the last point to the first"},
+    {"fluid", "array of tables", "required", ">= 1 entry", "",
+     "regions filled with free particles on the lattice"},
+    {"fluid[].name", "string", "required", "", "", "names the region in messages"},
+    {"fluid[].box", "table", "none", "exactly one of box, polygon", "", "a rectangular region"},
+    {"fluid[].box.min", "point", "required", "", "m", "lower-left corner"},
+    {"fluid[].box.max", "point", "required", "> min", "m", "upper-right corner"},
+    {"fluid[].polygon", "array of points", "none", ">= 3 points; exactly one of box, polygon", "m",
+     "a polygonal region"},
+    {"periodic", "table", "none", "", "", "periodic directions"},
+    {"periodic.x", "point", "none", "x_max > x_min; holds the boundaries", "m",
+     "[x_min, x_max]: periodic in x"},
+    {"operator_check", "table", "none", "", "", "manufactured field of `sluice operators`"},
+    {"operator_check.field", "string", "required", "linear, quadratic, sin_cos", "",
+     "the manufactured field"},
+    {"operator_check.gradient", "point", "required", "", "1/m", "linear: the gradient"},
+    {"operator_check.constant", "number", "0.0", "finite", "1", "linear: the constant"},
+    {"operator_check.cxx", "number", "0.0", "finite", "1/m^2", "quadratic: coefficient of x^2"},
+    {"operator_check.cxy", "number", "0.0", "finite", "1/m^2", "quadratic: coefficient of x y"},
+    {"operator_check.cyy", "number", "0.0", "finite", "1/m^2", "quadratic: coefficient of y^2"},
+    {"operator_check.cx", "number", "0.0", "finite", "1/m", "quadratic: coefficient of x"},
+    {"operator_check.cy", "number", "0.0", "finite", "1/m", "quadratic: coefficient of y"},
+    {"operator_check.c0", "number", "0.0", "finite", "1", "quadratic: the constant"},
+    {"operator_check.wavenumber", "point", "required", "", "1/m", "sin_cos: wavenumbers in x, y"},
+    {"operator_check.phase", "point", "[0.0, 0.0]", "", "1", "sin_cos: phases in x, y (radians)"},
+    {"time", "table", "none", "", "", "makes the scene a flow scene, run by `sluice run`"},
+    {"time.end", "number", "required", "> 0", "s", "end time"},
+    {"time.cfl", "number", "0.2", "(0, 1]", "1", "dt <= cfl h / |u|"},
+    {"time.viscous", "number", "0.125", "> 0", "1", "dt <= viscous h^2 / nu"},
+    {"time.force", "number", "0.25", "> 0", "1", "dt <= force sqrt(h / |g|)"},
+    {"time.dt_max", "number", "none", "> 0", "s", "dt <= dt_max"},
+    {"fluid_properties", "table", "required", "", "", "fluid and body force (flow scenes)"},
+    {"fluid_properties.rho", "number", "1000.0", "> 0", "kg/m^3", "density"},
+    {"fluid_properties.nu", "number", "required", "> 0", "m^2/s", "kinematic viscosity"},
+    {"fluid_properties.gravity", "point", "[0.0, -9.81]", "", "m/s^2", "body force per unit mass"},
+    {"pressure", "table", "{}", "", "", "the pressure Poisson equation and the correction step"},
+    {"pressure.solver", "string", "\"bicgstab\"", "bicgstab, direct", "", "linear solver of the PPE"},
+    {"pressure.preconditioner", "string", "\"jacobi\"", "jacobi, ilut", "",
+     "preconditioner of bicgstab"},
+    {"pressure.tolerance", "number", "1e-08", "(0, 1)", "1", "relative residual of the PPE"},
+    {"pressure.max_iterations", "integer", "5000", "[1, 1000000000]", "1",
+     "iterations before the PPE counts as not converged"},
+    {"pressure.gradient", "string", "\"G-renormalised\"", "G-renormalised, G-, G+", "",
+     "pressure gradient of the correction step (G+ is the paper's eq. 5)"},
+    {"pressure.consistent_laplacian", "boolean", "true", "", "",
+     "the Laplacian exact for linear fields next to walls and the free surface"},
+    {"pressure.inflow_neumann", "boolean", "true", "", "", "Neumann condition at velocity openings"},
+    {"pressure.dry_vertex_concentration", "number", "0.75", "[0, 1)", "1",
+     "opening vertices below this concentration are dry (p = 0)"},
+    {"pressure.free_surface_threshold", "number", "1.5", "(0, 2)", "1",
+     "position divergence below which a particle is at the free surface"},
+    {"pressure.warm_start", "boolean", "true", "", "", "start the PPE from the previous pressure"},
+    {"shifting", "table", "{}", "", "", "Fickian particle shifting"},
+    {"shifting.coefficient", "number", "2.0", ">= 0", "1", "shifting coefficient; 0 switches it off"},
+    {"shifting.surface", "string", "\"tangential\"", "tangential, frozen, neighbours_full", "",
+     "near the free surface: the tangential part only, none, or the full shift"},
+    {"output", "table", "{}", "", "", "what a run writes and when"},
+    {"output.interval", "number", "time.end / 10", "> 0", "s", "simulated time between snapshots"},
+    {"output.checkpoint_interval", "number", "0.0", ">= 0", "s",
+     "simulated time between checkpoints; 0: by wall time"},
+    {"output.checkpoint_wall_time", "number", "60.0", ">= 0", "s",
+     "with checkpoint_interval = 0: a checkpoint at the first output after this wall time"},
+    {"output.probe_every_step", "boolean", "false", "", "", "probes after every step, not only at outputs"},
+    {"output.fields", "array of strings", "[\"velocity\", \"pressure\", \"gamma\", \"kind\", \"free_surface\"]",
+     "velocity, pressure, gamma, kind, free_surface, volume", "",
+     "snapshot fields besides position and id"},
+    {"output.sort_interval", "integer", "20", "[1, 1000000000]", "1",
+     "steps between re-sorting the particles by cell"},
+    {"initial", "table", "{}", "", "", "the initial state"},
+    {"initial.velocity", "point", "[0.0, 0.0]", "", "m/s", "initial velocity of the free particles"},
+    {"initial.hydrostatic_level", "number", "none", "finite", "m",
+     "hydrostatic initial pressure below this elevation"},
+    {"physical_bounds", "table", "{}", "", "", "bounds the physics sets, for counting stray particles"},
+    {"physical_bounds.speed", "number", "none", "> 0", "m/s", "free particles faster than this are stray"},
+    {"physical_bounds.elevation", "number", "none", "finite; needs gravity", "m",
+     "free particles above this elevation (along -g) are stray"},
+    {"probe", "array of tables", "none", "", "", "probes, each writing probes/<name>.csv"},
+    {"probe[].name", "string", "required", "a plain file name, unique", "", "the probe's file name"},
+    {"probe[].kind", "string", "\"point\"", "point, line, section", "",
+     "a point, points along a line, or the discharge through a section"},
+    {"probe[].field", "string", "\"pressure\"", "pressure, velocity", "", "the field probed"},
+    {"probe[].at", "point", "required", "inside the boundaries' box", "m", "kind = point: where"},
+    {"probe[].from", "point", "required", "inside the boundaries' box", "m", "line, section: first end"},
+    {"probe[].to", "point", "required", "inside the boundaries' box, != from", "m",
+     "line, section: second end"},
+    {"probe[].n_points", "integer", "21", "[2, 100000]", "1", "line, section: points along it"},
+};
+
+std::string json_string(std::string_view text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+std::string markdown_cell(std::string_view text) {
+  std::string out;
+  for (const char c : text) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::span<const SceneKey> scene_keys() { return kKeys; }
+
+std::string scene_key_pattern(std::string_view path) {
+  std::string out;
+  std::size_t start = 0;
+  while (start <= path.size()) {
+    const auto dot = path.find('.', start);
+    const std::string_view part =
+        path.substr(start, dot == std::string_view::npos ? std::string_view::npos : dot - start);
+    const bool index = !part.empty() && std::all_of(part.begin(), part.end(), [](char c) {
+      return std::isdigit(static_cast<unsigned char>(c));
+    });
+    if (index && !out.empty()) {
+      out += "[]";
+    } else {
+      if (!out.empty()) out += '.';
+      out += part;
+    }
+    if (dot == std::string_view::npos) break;
+    start = dot + 1;
+  }
+  return out;
+}
+
+std::optional<SceneKey> find_scene_key(std::string_view pattern) {
+  for (const auto& key : kKeys) {
+    if (key.pattern == pattern) return key;
+  }
+  return std::nullopt;
+}
+
+std::string scene_keys_markdown() {
+  std::ostringstream out;
+  out << "| key | type | default | range | unit | meaning |\n"
+      << "|---|---|---|---|---|---|\n";
+  for (const auto& k : kKeys) {
+    out << "| `" << k.pattern << "` | " << markdown_cell(k.type) << " | "
+        << markdown_cell(k.default_value) << " | " << markdown_cell(k.range) << " | "
+        << markdown_cell(k.unit) << " | " << markdown_cell(k.meaning) << " |\n";
+  }
+  return out.str();
+}
+
+std::string scene_keys_json() {
+  std::ostringstream out;
+  out << "[\n";
+  for (std::size_t i = 0; i < std::size(kKeys); ++i) {
+    const auto& k = kKeys[i];
+    out << "  {\"key\": " << json_string(k.pattern) << ", \"type\": " << json_string(k.type)
+        << ", \"default\": " << json_string(k.default_value)
+        << ", \"range\": " << json_string(k.range) << ", \"unit\": " << json_string(k.unit)
+        << ", \"meaning\": " << json_string(k.meaning) << "}"
+        << (i + 1 < std::size(kKeys) ? "," : "") << "\n";
+  }
+  out << "]\n";
+  return out.str();
+}
+
+}  // namespace sluice

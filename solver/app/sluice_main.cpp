@@ -97,7 +97,8 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (keys->parsed()) {
-    std::cout << (keys_format == "json" ? sluice::scene_keys_json() : sluice::scene_keys_markdown());
+    std::cout << (keys_format == "json" ? sluice::scene_keys_json()
+                                        : sluice::scene_keys_markdown());
     return 0;
   }
   const sluice::RunCost cost;
@@ -117,7 +118,8 @@ int main(int argc, char** argv) {
       std::cout << estimate << "\n";
       std::ofstream(out_dir / "resource_estimate.txt") << estimate << "\n";
     }
-    return sluice::run_flow_2d(scene, {out_dir, restart, static_cast<bool>(isatty(STDERR_FILENO)), dry_run});
+    return sluice::run_flow_2d(
+        scene, {out_dir, restart, static_cast<bool>(isatty(STDERR_FILENO)), dry_run});
   } catch (const std::exception& e) {
     return fail(e.what(), dynamic_cast<const sluice::InputError*>(&e) != nullptr, out_usable,
                 out_dir, scene_path, cost);

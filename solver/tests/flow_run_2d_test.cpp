@@ -3,24 +3,23 @@
 #include "flow_run_2d.hpp"
 
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
-#include <nlohmann/json.hpp>
-#include <algorithm>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
-
-#include <hdf5.h>
+#include <sstream>
 
 #include "checkpoint.hpp"
-#include "test_scenes.hpp"
 #include "particles.hpp"
 #include "scene.hpp"
 #include "solitary_wave.hpp"
+#include "test_scenes.hpp"
 
 namespace sluice {
 namespace {
@@ -367,7 +366,8 @@ SnapshotParticles read_snapshot(const std::filesystem::path& file) {
 // and pressure-opening (3) vertices apart.
 TEST(FlowRun2D, ParticleIdsPersistThroughSortingAndOpenings) {
   const auto dir = fresh_dir("ids_open");
-  ASSERT_EQ(run_flow_2d(parse_scene(kOpenChannel, "open.toml", {"output.fields=[\"kind\"]"}), {dir}), 0);
+  ASSERT_EQ(
+      run_flow_2d(parse_scene(kOpenChannel, "open.toml", {"output.fields=[\"kind\"]"}), {dir}), 0);
   std::vector<std::filesystem::path> files;
   for (const auto& e : std::filesystem::directory_iterator(dir / "snapshots")) {
     if (e.path().filename().string().starts_with("snap_")) files.push_back(e.path());
@@ -375,14 +375,19 @@ TEST(FlowRun2D, ParticleIdsPersistThroughSortingAndOpenings) {
   std::sort(files.begin(), files.end());
   ASSERT_GE(files.size(), 3u);
   const auto first = read_snapshot(files.front()), last = read_snapshot(files.back());
-  const auto n_kind = [](const SnapshotParticles& s, int k) { return std::count(s.kind.begin(), s.kind.end(), k); };
+  const auto n_kind = [](const SnapshotParticles& s, int k) {
+    return std::count(s.kind.begin(), s.kind.end(), k);
+  };
   EXPECT_GT(n_kind(first, 0), 100);
   EXPECT_GT(n_kind(first, 1), 30);  // the walls: 2 x 2 m at dr = 0.1
   EXPECT_GT(n_kind(first, 2), 5);
   EXPECT_GT(n_kind(first, 3), 5);
   std::map<std::int32_t, std::pair<int, Vec2>> at_start;  // id -> kind, position
   for (std::size_t a = 0; a < first.id.size(); ++a) {
-    EXPECT_TRUE(at_start.emplace(first.id[a], std::pair{first.kind[a], Vec2(first.position[3 * a], first.position[3 * a + 1])}).second);
+    EXPECT_TRUE(at_start
+                    .emplace(first.id[a], std::pair{first.kind[a], Vec2(first.position[3 * a],
+                                                                        first.position[3 * a + 1])})
+                    .second);
   }
   const std::int32_t max_initial = at_start.rbegin()->first;
   EXPECT_EQ(max_initial + 1, static_cast<std::int32_t>(first.id.size()));  // 0 .. n-1 at the start
@@ -404,7 +409,8 @@ TEST(FlowRun2D, ParticleIdsPersistThroughSortingAndOpenings) {
     }
   }
   EXPECT_GT(n_new, 50u);  // released at the inlet
-  EXPECT_EQ(n_kept_vertices, static_cast<std::size_t>(n_kind(first, 1) + n_kind(first, 2) + n_kind(first, 3)));
+  EXPECT_EQ(n_kept_vertices,
+            static_cast<std::size_t>(n_kind(first, 1) + n_kind(first, 2) + n_kind(first, 3)));
   // the re-sort moved particles in the arrays: the ids are not in creation order any more
   EXPECT_FALSE(std::is_sorted(last.id.begin(), last.id.end()));
 }

@@ -5,13 +5,13 @@
 #include "scene_keys.hpp"
 
 #include <gtest/gtest.h>
+#include <toml++/toml.h>
 
 #include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
 #include <string>
-#include <toml++/toml.h>
 
 #include "scene.hpp"
 #include "test_scenes.hpp"
@@ -24,7 +24,8 @@ namespace {
 void flatten(const toml::table& table, const std::string& prefix,
              std::map<std::string, const toml::node*>& out) {
   for (auto&& [key, node] : table) {
-    const std::string path = prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
+    const std::string path =
+        prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
     out[path] = &node;
     if (const auto* t = node.as_table()) {
       flatten(*t, path, out);
@@ -164,13 +165,19 @@ points = [[1.0, 1.0], [0.0, 1.0]]
 std::vector<std::string> scenes_setting_every_key() {
   return {
       kCommon + kTank + kFlowTables,
-      open_scene("condition = \"constant\"\npressure = 0.0", "profile = \"uniform\"\nspeed = [[0.0, 0.0], [1.0, 1.0]]"),
-      open_scene("condition = \"hydrostatic\"\nlevel = 0.8", "profile = \"solitary\"\namplitude = 0.1\ndepth = 0.5"),
-      open_scene("condition = \"radiative\"\ncelerity = 1.0\npressure = 0.0", "profile = \"parabolic\"\nspeed = 1.0"),
-      kCommon + kPeriodic + "[operator_check]\nfield = \"linear\"\ngradient = [1.0, 2.0]\nconstant = 0.5\n",
+      open_scene("condition = \"constant\"\npressure = 0.0",
+                 "profile = \"uniform\"\nspeed = [[0.0, 0.0], [1.0, 1.0]]"),
+      open_scene("condition = \"hydrostatic\"\nlevel = 0.8",
+                 "profile = \"solitary\"\namplitude = 0.1\ndepth = 0.5"),
+      open_scene("condition = \"radiative\"\ncelerity = 1.0\npressure = 0.0",
+                 "profile = \"parabolic\"\nspeed = 1.0"),
       kCommon + kPeriodic +
-          "[operator_check]\nfield = \"quadratic\"\ncxx = 1.0\ncxy = 2.0\ncyy = 3.0\ncx = 4.0\ncy = 5.0\nc0 = 6.0\n",
-      kCommon + kPeriodic + "[operator_check]\nfield = \"sin_cos\"\nwavenumber = [1.0, 2.0]\nphase = [0.5, 0.0]\n",
+          "[operator_check]\nfield = \"linear\"\ngradient = [1.0, 2.0]\nconstant = 0.5\n",
+      kCommon + kPeriodic +
+          "[operator_check]\nfield = \"quadratic\"\ncxx = 1.0\ncxy = 2.0\ncyy = 3.0\ncx = 4.0\ncy "
+          "= 5.0\nc0 = 6.0\n",
+      kCommon + kPeriodic +
+          "[operator_check]\nfield = \"sin_cos\"\nwavenumber = [1.0, 2.0]\nphase = [0.5, 0.0]\n",
       R"(
 [numerics]
 dr = 0.1

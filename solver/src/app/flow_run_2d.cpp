@@ -93,7 +93,8 @@ FieldSet snapshot_fields(const Particles<2>& p, const std::vector<std::string>& 
     if (name == "gamma") f.add_scalar_field(name, p.gamma), f.units[name] = "1";
     if (name == "volume") f.add_scalar_field(name, p.volume), f.units[name] = "m^2";
     if (name == "free_surface") {
-      f.add_integer_field(name, std::vector<std::int32_t>(p.free_surface.begin(), p.free_surface.end()));
+      f.add_integer_field(name,
+                          std::vector<std::int32_t>(p.free_surface.begin(), p.free_surface.end()));
       f.units[name] = "1";
     }
     if (name == "kind") {
@@ -187,7 +188,8 @@ std::string csv_header(const std::vector<CsvColumn>& row) {
 std::string csv_units_json(const std::vector<CsvColumn>& row) {
   std::string text = "{";
   for (const auto& c : row) {
-    text += std::string(text.size() > 1 ? ",\n " : "\n ") + "\"" + c.name + "\": \"" + c.unit + "\"";
+    text +=
+        std::string(text.size() > 1 ? ",\n " : "\n ") + "\"" + c.name + "\": \"" + c.unit + "\"";
   }
   return text + "\n}\n";
 }
@@ -228,11 +230,13 @@ FieldSet checkpoint_state(const Particles<2>& p, const Clock& clock) {
   f.add_vector_field("velocity", pack(p.velocity));
   f.add_scalar_field("pressure", p.pressure);
   f.add_scalar_field("volume", p.volume);
-  f.add_integer_field("free_surface", std::vector<std::int32_t>(p.free_surface.begin(), p.free_surface.end()));
+  f.add_integer_field("free_surface",
+                      std::vector<std::int32_t>(p.free_surface.begin(), p.free_surface.end()));
   std::vector<std::int32_t> kind(p.size());
   for (std::size_t a = 0; a < p.size(); ++a) kind[a] = static_cast<std::int32_t>(p.kind[a]);
   f.add_integer_field("kind", kind);
-  f.add_integer_field("vertex_id", std::vector<std::int32_t>(p.vertex_id.begin(), p.vertex_id.end()));
+  f.add_integer_field("vertex_id",
+                      std::vector<std::int32_t>(p.vertex_id.begin(), p.vertex_id.end()));
   f.add_integer_field("id", p.id);
   f.counters["next_id"] = p.next_id;
   f.scalars["time"] = clock.time;
@@ -368,7 +372,9 @@ int run_flow_2d(const Scene& scene, const FlowRunOptions& options) {
     std::size_t n_free = 0;
     for (auto k : p.kind) n_free += k == ParticleKind::free;
     write_run_summary(out / "summary.json", "dry_run", scene.source, cost,
-                      {{"dr", dr}, {"h", h}, {"n_particles", static_cast<double>(p.size())},
+                      {{"dr", dr},
+                       {"h", h},
+                       {"n_particles", static_cast<double>(p.size())},
                        {"n_free", static_cast<double>(n_free)},
                        {"n_boundary_segments", static_cast<double>(disc.mesh.n_segments())}},
                       {{"command", "run --dry-run"}});
@@ -379,7 +385,8 @@ int run_flow_2d(const Scene& scene, const FlowRunOptions& options) {
   if (!diag) throw std::runtime_error("cannot write " + (out / "diagnostics.csv").string());
   if (!options.restart) {
     std::fprintf(diag, "%s\n", csv_header(diagnostics_row({}, StepReport{})).c_str());
-    std::ofstream(out / "diagnostics_units.json") << csv_units_json(diagnostics_row({}, StepReport{}));
+    std::ofstream(out / "diagnostics_units.json")
+        << csv_units_json(diagnostics_row({}, StepReport{}));
     snapshots.write(snapshot_fields(p, flow.output.fields, disc.mesh), clock.time, clock.step);
     probes.write(disc, clock.time);
     clock.next_output = flow.output.interval;

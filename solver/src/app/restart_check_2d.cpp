@@ -80,10 +80,12 @@ void check_restart_state_2d(const FieldSet& f, const Scene& scene, const Boundar
   std::vector<std::int32_t> sorted_ids(id.begin(), id.end());
   std::sort(sorted_ids.begin(), sorted_ids.end());
   if (!sorted_ids.empty() && (sorted_ids.front() < 0 || sorted_ids.back() >= next_id->second)) {
-    fail("particle id " + std::to_string(sorted_ids.front() < 0 ? sorted_ids.front() : sorted_ids.back()) +
+    fail("particle id " +
+         std::to_string(sorted_ids.front() < 0 ? sorted_ids.front() : sorted_ids.back()) +
          " is outside [0, next_id = " + std::to_string(next_id->second) + ")");
   }
-  if (const auto twin = std::adjacent_find(sorted_ids.begin(), sorted_ids.end()); twin != sorted_ids.end()) {
+  if (const auto twin = std::adjacent_find(sorted_ids.begin(), sorted_ids.end());
+      twin != sorted_ids.end()) {
     fail("particle id " + std::to_string(*twin) + " is used twice");
   }
 

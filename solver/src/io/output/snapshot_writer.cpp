@@ -260,8 +260,8 @@ std::string exact_number(double x) {
 void write_data_item(std::ostream& out, const std::string& indent, const std::string& file,
                      const std::string& name, std::size_t n, int components, bool integer) {
   out << indent << "<DataItem Dimensions=\"" << n
-      << (components > 1 ? " " + std::to_string(components) : "")
-      << "\" NumberType=\"" << (integer ? "Int" : "Float") << "\" Precision=\"" << (integer ? 4 : 8)
+      << (components > 1 ? " " + std::to_string(components) : "") << "\" NumberType=\""
+      << (integer ? "Int" : "Float") << "\" Precision=\"" << (integer ? 4 : 8)
       << "\" Format=\"HDF\">snapshots/" << xml_escape(file) << ":/" << xml_escape(name)
       << "</DataItem>\n";
 }
@@ -279,8 +279,7 @@ void write_boundary_grid(std::ostream& out, std::size_t n_vertices, std::size_t 
   write_data_item(out, "        ", kBoundaryFile, kPosition, n_vertices, 3, false);
   out << "      </Geometry>\n";
   for (const char* name : {"kind", "polyline"}) {
-    out << "      <Attribute Name=\"" << name
-        << "\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
+    out << "      <Attribute Name=\"" << name << "\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
         << "        <Information Name=\"units\" Value=\"1\"/>\n";
     write_data_item(out, "        ", kBoundaryFile, name, n_segments, 1, true);
     out << "      </Attribute>\n";
@@ -447,7 +446,8 @@ void SnapshotWriter::write_boundary(const Boundary& b) {
                   b.kind.size(), where);
     write_dataset(h5.get(), "polyline", H5T_STD_I32LE, H5T_NATIVE_INT32, {ns}, b.polyline.data(),
                   b.polyline.size(), where);
-    for (const char* name : {"segments", "kind", "polyline"}) write_units(h5.get(), name, "1", where);
+    for (const char* name : {"segments", "kind", "polyline"})
+      write_units(h5.get(), name, "1", where);
     checked(h5.close(), where + ": cannot finish writing");
     commit(tmp, file, "snapshot");
   } catch (...) {

@@ -78,7 +78,7 @@ class SnapshotWriter {
   // The boundary as segments between vertices, in `dimension` dimensions.
   struct Boundary {
     int dimension = 2;
-    std::vector<double> vertex;  // point-major, dimension components each
+    std::vector<double> vertex;                  // point-major, dimension components each
     std::vector<std::int32_t> segment_vertices;  // two per segment
     std::vector<std::int32_t> kind;              // per segment: 1 wall, 2 velocity, 3 pressure
     std::vector<std::int32_t> polyline;          // per segment

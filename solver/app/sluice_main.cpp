@@ -1,6 +1,9 @@
 // The sluice command line:
-//   sluice run SCENE --out DIR [--set key=value ...] [--restart] [--force]   a flow run
+//   sluice run SCENE --out DIR [--set key=value ...] [--restart] [--force] [--dry-run]  a flow run
+//       (--dry-run: the initial particles and the boundary as snapshot 0, the resource estimate
+//       on stdout and in OUT/resource_estimate.txt, then exit 0)
 //   sluice operators SCENE --out DIR [--set key=value ...] [--force]         USAW operator check
+//   sluice keys [--format md|json]   every scene key: type, default, range, unit, meaning
 //   sluice version   (or sluice --version)
 // Exit status: 0 done; 2 bad input (scene, --set, --out, checkpoint), one message naming the
 // file, key and value; 3 a run that failed (PPE divergence, NaN, a particle leaving the domain,
@@ -11,6 +14,7 @@
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <new>
 
@@ -20,6 +24,7 @@
 #include "resource_estimate.hpp"
 #include "run_summary.hpp"
 #include "scene.hpp"
+#include "scene_keys.hpp"
 #include "sluice/version.hpp"
 
 namespace {
@@ -53,6 +58,11 @@ int main(int argc, char** argv) {
                                         SLUICE_BUILD_TYPE + ")");
 
   auto* version = app.add_subcommand("version", "print the version and build");
+  auto* keys = app.add_subcommand(
+      "keys", "print every scene key with its type, default, range, unit and meaning");
+  std::string keys_format = "md";
+  keys->add_option("--format", keys_format, "md (a Markdown table) or json")
+      ->check(CLI::IsMember({"md", "json"}));
   auto* operators = app.add_subcommand(
       "operators", "evaluate the USAW operators on a manufactured field (verification)");
   auto* run = app.add_subcommand("run", "run a flow scene to its end time");
@@ -67,7 +77,12 @@ int main(int argc, char** argv) {
     sub->add_option("--set", overrides, "override a scene key: key.path=value");
     sub->add_flag("--force", force, "run a scene whose resource estimate is over the budget");
   }
+  bool dry_run = false;
   run->add_flag("--restart", restart, "continue from OUT/checkpoint.h5");
+  run->add_flag("--dry-run", dry_run,
+                "write the initial particles and the boundary as snapshot 0 and the resource "
+                "estimate, then stop")
+      ->excludes(run->get_option("--restart"));
 
   try {
     app.parse(argc, argv);
@@ -79,6 +94,11 @@ int main(int argc, char** argv) {
   if (version->parsed()) {
     std::cout << "sluice " << sluice::kVersion << " (" << SLUICE_CXX_COMPILER << ", "
               << SLUICE_BUILD_TYPE << ")\n";
+    return 0;
+  }
+  if (keys->parsed()) {
+    std::cout << (keys_format == "json" ? sluice::scene_keys_json()
+                                        : sluice::scene_keys_markdown());
     return 0;
   }
   const sluice::RunCost cost;
@@ -93,7 +113,13 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (!scene.flow) throw sluice::InputError(scene_path + ": key 'time' is missing (needed by `sluice run`)");
-    return sluice::run_flow_2d(scene, {out_dir, restart, static_cast<bool>(isatty(STDERR_FILENO))});
+    if (dry_run) {
+      const std::string estimate = sluice::describe(sluice::estimate_resources(scene));
+      std::cout << estimate << "\n";
+      std::ofstream(out_dir / "resource_estimate.txt") << estimate << "\n";
+    }
+    return sluice::run_flow_2d(
+        scene, {out_dir, restart, static_cast<bool>(isatty(STDERR_FILENO)), dry_run});
   } catch (const std::exception& e) {
     return fail(e.what(), dynamic_cast<const sluice::InputError*>(&e) != nullptr, out_usable,
                 out_dir, scene_path, cost);

@@ -11,7 +11,7 @@ configure_file(src/io/summary/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generat
 
 # The solver's modules, one folder and one library each, bottom to top. Each library has its own
 # include directory and links only the modules it may use ("inside": privately, for its .cpp files
-# only), so an include against this order does not compile. One external dependency per module: SuiteSparse only in linear, HDF5 only in
+# only), so an include against this order does not compile. One external dependency per module: SuiteSparse and hypre (with MPI) only in linear, HDF5 only in
 # io/output, TOML only in io/scene, JSON only in io/summary.
 #   core        vectors, particles, periodicity, errors, messages   Eigen, OpenMP
 #   kernels     the Wendland kernel                                core
@@ -65,11 +65,21 @@ target_link_libraries(sluice_operators PUBLIC sluice_geometry sluice_kernels slu
 # UMFPACK (SuiteSparse) is the direct PPE solver; Debian keeps its headers in include/suitesparse.
 find_library(UMFPACK_LIBRARY umfpack REQUIRED)
 find_path(UMFPACK_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
+# hypre (BoomerAMG): Debian ships the Open MPI build without a CMake or pkg-config file, so it is
+# found by hand and linked with MPI's C library; both stay private to the linear module.
+find_package(MPI REQUIRED COMPONENTS C)
+find_library(HYPRE_LIBRARY HYPRE REQUIRED)
+find_path(HYPRE_INCLUDE_DIR HYPRE.h PATH_SUFFIXES hypre REQUIRED)
 add_library(sluice_linear
+  src/linear/boomeramg_bicgstab.cpp
   src/linear/linear_solver.cpp
 )
-target_include_directories(sluice_linear PUBLIC src/linear PRIVATE ${UMFPACK_INCLUDE_DIR})
-target_link_libraries(sluice_linear PUBLIC sluice_spec PRIVATE ${UMFPACK_LIBRARY})
+target_include_directories(sluice_linear PUBLIC src/linear
+                           PRIVATE ${UMFPACK_INCLUDE_DIR} ${HYPRE_INCLUDE_DIR})
+target_link_libraries(sluice_linear PUBLIC sluice_spec
+                      PRIVATE ${UMFPACK_LIBRARY} ${HYPRE_LIBRARY} MPI::MPI_C)
+# mpi.h in C++ pulls in the MPI C++ bindings (another library) unless told not to.
+target_compile_definitions(sluice_linear PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
 
 add_library(sluice_scene
   src/io/scene/scene.cpp
@@ -127,6 +137,7 @@ add_executable(sluice_unit_tests
   tests/gamma_2d_test.cpp
   tests/lattice_fill_2d_test.cpp
   tests/linear_solver_test.cpp
+  tests/boomeramg_bicgstab_test.cpp
   tests/scene_test.cpp
   tests/resource_estimate_test.cpp
   tests/run_summary_test.cpp

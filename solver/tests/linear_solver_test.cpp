@@ -125,12 +125,13 @@ LinearSolverOptions options_for(LinearSolverKind kind, PreconditionerKind precon
 std::vector<LinearSolverOptions> all_combinations() {
   return {options_for(LinearSolverKind::bicgstab, PreconditionerKind::jacobi),
           options_for(LinearSolverKind::bicgstab, PreconditionerKind::ilut),
+          options_for(LinearSolverKind::bicgstab, PreconditionerKind::boomeramg),
           options_for(LinearSolverKind::direct, PreconditionerKind::jacobi)};
 }
 
 std::string describe(const LinearSolverOptions& options) {
   if (options.kind == LinearSolverKind::direct) return "direct";
-  return options.preconditioner == PreconditionerKind::jacobi ? "bicgstab/jacobi" : "bicgstab/ilut";
+  return "bicgstab/" + std::string(preconditioner_name(options.preconditioner));
 }
 
 TEST(LinearSolver, EveryCombinationRecoversManufacturedSolution) {
@@ -162,7 +163,8 @@ TEST(LinearSolver, ReportedResidualIsTheTrueResidual) {
 
 TEST(LinearSolver, WarmStartTakesFewerIterations) {
   const Problem p = convection_diffusion(64);
-  for (const auto preconditioner : {PreconditionerKind::jacobi, PreconditionerKind::ilut}) {
+  for (const auto preconditioner :
+       {PreconditionerKind::jacobi, PreconditionerKind::ilut, PreconditionerKind::boomeramg}) {
     const auto options = options_for(LinearSolverKind::bicgstab, preconditioner);
     SCOPED_TRACE(describe(options));
     const auto solver = make_linear_solver(options);
@@ -341,6 +343,7 @@ TEST(LinearSolver, KindsAreParsedByName) {
   EXPECT_EQ(linear_solver_kind("direct"), LinearSolverKind::direct);
   EXPECT_EQ(preconditioner_kind("jacobi"), PreconditionerKind::jacobi);
   EXPECT_EQ(preconditioner_kind("ilut"), PreconditionerKind::ilut);
+  EXPECT_EQ(preconditioner_kind("boomeramg"), PreconditionerKind::boomeramg);
   try {
     linear_solver_kind("gmres");
     FAIL() << "no exception";
@@ -353,7 +356,8 @@ TEST(LinearSolver, KindsAreParsedByName) {
     preconditioner_kind("amg");
     FAIL() << "no exception";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("\"jacobi\", \"ilut\""), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("\"jacobi\", \"ilut\", \"boomeramg\""), std::string::npos)
+        << e.what();
   }
 }
 

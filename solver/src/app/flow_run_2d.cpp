@@ -106,6 +106,7 @@ std::vector<CsvColumn> diagnostics_row(const DiagnosticsState& s, const StepRepo
           {"seconds_operators", r.seconds.operators, 6},
           {"seconds_ppe_assembly", r.seconds.ppe_assembly, 6},
           {"seconds_ppe_solve", r.seconds.ppe_solve, 6},
+          {"seconds_ppe_setup", r.ppe.setup_seconds, 6},  // the part of the solve (AMG only)
           {"seconds_step", s.step_seconds, 6},
           {"n_held_off_walls", static_cast<double>(r.n_held_off_walls), 0},
           {"ppe_solves", r.ppe_resolved ? 2.0 : 1.0, 0},

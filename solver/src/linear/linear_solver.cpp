@@ -1,8 +1,10 @@
-// Bi-CGSTAB (Eigen) with Jacobi or ILUT preconditioning, and UMFPACK's sparse LU through Eigen,
-// behind one interface; see linear_solver.hpp. Every solver's verdict rests on the residual
+// Bi-CGSTAB (Eigen) with Jacobi or ILUT preconditioning, hypre's Bi-CGSTAB with BoomerAMG, and
+// UMFPACK's sparse LU through Eigen, behind one interface; see linear_solver.hpp. Every solver's verdict rests on the residual
 // recomputed from the returned x, because Eigen's Bi-CGSTAB stops on its recursively updated
 // residual, which drifts from the true one.
 #include "linear_solver.hpp"
+
+#include "boomeramg_bicgstab.hpp"
 
 #include <umfpack.h>
 
@@ -298,6 +300,83 @@ class DirectSolver final : public CheckedLinearSolver {
   }
 };
 
+// hypre's Bi-CGSTAB with BoomerAMG; it keeps the AMG setup between solves (AmgSetupReuse). A
+// solve on a reused setup that does not converge is repeated once on a fresh one.
+class BoomerAmgSolver final : public CheckedLinearSolver {
+ public:
+  BoomerAmgSolver(const LinearSolverOptions& options, std::string name)
+      : CheckedLinearSolver(options, std::move(name)),
+        amg_(options.tolerance, {options.amg_setup_reuse, options.amg_refresh_ratio}) {}
+
+ private:
+  bool uses_initial_guess() const override { return true; }
+
+  SolveReport solve_valid(const SparseSystem& A, std::span<const double> b, std::span<double> x,
+                          double b_norm) override {
+    // hypre squares ||b|| too: it solves for x / s with b / s, s a power of two near ||b||.
+    const double scale = std::ldexp(1.0, std::ilogb(b_norm));
+    const auto n = static_cast<Eigen::Index>(x.size());
+    const Eigen::VectorXd b_scaled = ConstVectorMap(b.data(), n) / scale;
+    VectorMap(x.data(), n) /= scale;
+    const Eigen::VectorXd guess = ConstVectorMap(x.data(), n);
+    const std::span<const double> b_s(b_scaled.data(), b.size());
+    const double b_s_norm = b_norm / scale;
+    int iterations = 0;
+    double setup_seconds = 0.0;
+    std::string setup_text = "the guess solves it";
+    const auto run = [&](bool force_setup) {
+      const AmgSolveResult r =
+          amg_.solve(A, b_s, x, options_.max_iterations - iterations, force_setup);
+      iterations += r.iterations;
+      setup_seconds += r.setup_seconds;
+      setup_text = r.set_up ? "new AMG setup"
+                            : "AMG setup reused, solve " + std::to_string(r.solves_on_setup) +
+                                  " on it";
+      return r;
+    };
+    double residual = relative_residual(A, b_s, x, b_s_norm);
+    for (int pass = 0; pass < kMaxBicgstabPasses && !(residual <= options_.tolerance) &&
+                       std::isfinite(residual) && iterations < options_.max_iterations;
+         ++pass) {
+      AmgSolveResult r = run(false);
+      residual = relative_residual(A, b_s, x, b_s_norm);
+      if (!(residual <= options_.tolerance) && !r.set_up) {
+        // The kept setup no longer fits the matrix: start again from the guess on a fresh one.
+        VectorMap(x.data(), n) = guess;
+        r = run(true);
+        residual = relative_residual(A, b_s, x, b_s_norm);
+        setup_text = "AMG setup renewed after the reused one failed";
+      }
+      if (r.iterations == 0 || r.hypre_error) break;
+    }
+    VectorMap(x.data(), n) *= scale;
+    residual = relative_residual(A, b, x, b_norm);
+    const std::string after =
+        " after " + std::to_string(iterations) + " iterations (" + setup_text + ")";
+    SolveReport report;
+    if (residual <= options_.tolerance) {
+      report = {true, iterations, residual, 0.0,
+                name_ + " converged: relative residual " + format_g(residual) + after +
+                    " (tolerance " + format_g(options_.tolerance) + ")"};
+    } else if (!std::isfinite(residual)) {
+      report = failure("broke down: the iterate is not finite" + after, residual, iterations);
+    } else {
+      report = {false, iterations, residual, 0.0,
+                name_ + " did not converge: relative residual " + format_g(residual) + after +
+                    " (tolerance " + format_g(options_.tolerance) + ")"};
+    }
+    report.setup_seconds = setup_seconds;
+    return report;
+  }
+
+  BoomerAmgBicgstab amg_;
+};
+
+std::unique_ptr<LinearSolver> make_boomeramg(const LinearSolverOptions& options,
+                                             std::string_view) {
+  return std::make_unique<BoomerAmgSolver>(options, "hypre Bi-CGSTAB (BoomerAMG)");
+}
+
 template <class Preconditioner>
 std::unique_ptr<LinearSolver> make_bicgstab(const LinearSolverOptions& options,
                                             std::string_view name) {
@@ -314,6 +393,7 @@ struct PreconditionerEntry {
 constexpr std::array kPreconditioners{
     PreconditionerEntry{PreconditionerKind::jacobi, &make_bicgstab<JacobiPreconditioner>},
     PreconditionerEntry{PreconditionerKind::ilut, &make_bicgstab<IlutPreconditioner>},
+    PreconditionerEntry{PreconditionerKind::boomeramg, &make_boomeramg},
 };
 
 void check_options(const LinearSolverOptions& options) {
@@ -329,6 +409,11 @@ void check_options(const LinearSolverOptions& options) {
     throw std::invalid_argument("ILUT needs drop tolerance >= 0 and fill factor >= 1, got " +
                                 format_g(options.ilut_drop_tolerance) + " and " +
                                 std::to_string(options.ilut_fill_factor));
+  }
+  if (options.amg_setup_reuse < 1 || !(options.amg_refresh_ratio >= 1.0)) {
+    throw std::invalid_argument("BoomerAMG needs setup reuse >= 1 and refresh ratio >= 1, got " +
+                                std::to_string(options.amg_setup_reuse) + " and " +
+                                format_g(options.amg_refresh_ratio));
   }
 }
 

@@ -1,6 +1,6 @@
 // Linear solvers for the pressure Poisson equation A p = B (Leroy et al. 2016, eqs 27-30): A is
 // sparse and non-symmetric (20-60 nonzeros a row, 1e3-1e6 rows), hence preconditioned Bi-CGSTAB,
-// with UMFPACK's sparse LU as the direct reference. Numerical failures come back in the report,
+// with UMFPACK's sparse LU as the direct reference; hypre's Bi-CGSTAB with BoomerAMG for large A. Numerical failures come back in the report,
 // never as exceptions, so a time loop can decide what to do with a step that failed.
 #pragma once
 
@@ -22,6 +22,7 @@ struct SolveReport {
   double relative_residual = std::numeric_limits<double>::quiet_NaN();
   double seconds = 0.0;  // wall time, preconditioner or factorisation included
   std::string message;
+  double setup_seconds = 0.0;  // the part of seconds spent building the preconditioner (AMG only)
 };
 
 class LinearSolver {

@@ -25,6 +25,7 @@ struct PreconditionerEntry {
 constexpr std::array kPreconditioners{
     PreconditionerEntry{PreconditionerKind::jacobi, "jacobi"},
     PreconditionerEntry{PreconditionerKind::ilut, "ilut"},
+    PreconditionerEntry{PreconditionerKind::boomeramg, "boomeramg"},
 };
 
 template <class Entries>

@@ -11,7 +11,8 @@ enum class LinearSolverKind { bicgstab, direct };
 
 // Used by Bi-CGSTAB only. A new preconditioner is one enum value here and its name in
 // linear_solver_options.cpp, plus one class (and its row in the table) in linear/linear_solver.cpp.
-enum class PreconditionerKind { jacobi, ilut };
+// boomeramg is hypre's Bi-CGSTAB with an algebraic-multigrid V-cycle (linear/boomeramg_bicgstab).
+enum class PreconditionerKind { jacobi, ilut, boomeramg };
 
 struct LinearSolverOptions {
   LinearSolverKind kind = LinearSolverKind::bicgstab;
@@ -20,11 +21,15 @@ struct LinearSolverOptions {
   int max_iterations = 10000;
   double ilut_drop_tolerance = 1e-4;
   int ilut_fill_factor = 10;
+  // BoomerAMG: solves on one AMG setup before it is rebuilt (1: every solve), and the iteration
+  // ratio (to the first solve on the setup) above which it is rebuilt before the next solve.
+  int amg_setup_reuse = 1;
+  double amg_refresh_ratio = 2.0;
 };
 
 // "bicgstab", "direct"; throws std::invalid_argument listing the known names.
 LinearSolverKind linear_solver_kind(const std::string& name);
-// "jacobi", "ilut"; throws std::invalid_argument listing the known names.
+// "jacobi", "ilut", "boomeramg"; throws std::invalid_argument listing the known names.
 PreconditionerKind preconditioner_kind(const std::string& name);
 // The name preconditioner_kind reads as kind.
 std::string_view preconditioner_name(PreconditionerKind kind);

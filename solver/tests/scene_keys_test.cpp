@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "linear_solver_options.hpp"
 #include "scene.hpp"
 #include "test_scenes.hpp"
 
@@ -76,6 +77,8 @@ solver = "bicgstab"
 preconditioner = "jacobi"
 tolerance = 1e-8
 max_iterations = 100
+amg_setup_reuse = 4
+amg_refresh_ratio = 2.5
 gradient = "G-"
 consistent_laplacian = true
 inflow_neumann = true
@@ -279,6 +282,28 @@ TEST(SceneKeys, ReadmeKeyTableIsTheGeneratedOne) {
   ASSERT_NE(to, std::string::npos);
   EXPECT_EQ(readme.substr(from + begin.size(), to - from - begin.size()), scene_keys_markdown())
       << "regenerate the README's table with build/solver/sluice keys --format md";
+}
+
+// The range of a named choice lists exactly the names its parser accepts (the table is literal text,
+// the parser's list is code: a choice added to one and not the other fails here).
+TEST(SceneKeys, SolverChoicesListTheNamesTheParserAccepts) {
+  const auto range_of = [](std::string_view pattern) {
+    for (const auto& key : scene_keys())
+      if (key.pattern == pattern) return std::string(key.range);
+    return std::string();
+  };
+  const auto names = [](const std::string& range) {
+    std::set<std::string> out;
+    std::stringstream in(range);
+    for (std::string name; std::getline(in, name, ',');) out.insert(name.substr(name.find_first_not_of(' ')));
+    return out;
+  };
+  std::set<std::string> preconditioners;
+  for (const auto kind : {PreconditionerKind::jacobi, PreconditionerKind::ilut, PreconditionerKind::boomeramg})
+    preconditioners.insert(std::string(preconditioner_name(kind)));
+  EXPECT_EQ(names(range_of("pressure.preconditioner")), preconditioners);
+  for (const auto& name : names(range_of("pressure.solver"))) EXPECT_NO_THROW(linear_solver_kind(name)) << name;
+  for (const auto& name : preconditioners) EXPECT_NO_THROW(preconditioner_kind(name)) << name;
 }
 
 TEST(SceneKeys, JsonListsEveryKey) {

@@ -63,8 +63,9 @@ PressurePoissonSystem swirling_box_ppe(double dr) {
   for (std::size_t a = 0; a < p.size(); ++a) {
     const Vec2 x = p.position[a];
     p.free_surface[a] = p.kind[a] == ParticleKind::free && x.y() > top - 0.5 * dr ? 1 : 0;
-    predicted.push_back(kDt * kGravity + 0.05 * Vec2(std::sin(3.0 * x.x()) * std::cos(2.0 * x.y()),
-                                                     -std::cos(3.0 * x.x()) * std::sin(2.0 * x.y())));
+    predicted.push_back(kDt * kGravity +
+                        0.05 * Vec2(std::sin(3.0 * x.x()) * std::cos(2.0 * x.y()),
+                                    -std::cos(3.0 * x.x()) * std::sin(2.0 * x.y())));
   }
   const OpenBoundaries2D openings(d, kRho, kGravity, dr);
   PressurePoissonSystem system;
@@ -81,10 +82,9 @@ TEST(BoomerAmgBicgstab, SolvesTheParticlePpeToTheDirectSolution) {
   const auto direct = make_linear_solver(options_for(LinearSolverKind::direct, {}, tolerance))
                           ->solve(ppe.matrix, ppe.rhs, exact);
   ASSERT_TRUE(direct.converged) << direct.message;
-  const auto report =
-      make_linear_solver(options_for(LinearSolverKind::bicgstab, PreconditionerKind::boomeramg,
-                                     tolerance))
-          ->solve(ppe.matrix, ppe.rhs, amg);
+  const auto report = make_linear_solver(options_for(LinearSolverKind::bicgstab,
+                                                     PreconditionerKind::boomeramg, tolerance))
+                          ->solve(ppe.matrix, ppe.rhs, amg);
   std::cout << "  " << ppe.rhs.size() << " rows: " << report.message << "\n";
   ASSERT_TRUE(report.converged) << report.message;
   EXPECT_LE(report.relative_residual, tolerance);
@@ -94,8 +94,8 @@ TEST(BoomerAmgBicgstab, SolvesTheParticlePpeToTheDirectSolution) {
 }
 
 // The five-point Laplacian of an n x n grid, its boundary rows Dirichlet (identity), the interior
-// rows scaled by -h^2 s(x, y), s from 1 to 2, so that A is non-symmetric as the PPE's rows scaled by
-// -gamma_a are; b from u = sin(pi x) sin(2 pi y) + x y.
+// rows scaled by -h^2 s(x, y), s from 1 to 2, so that A is non-symmetric as the PPE's rows scaled
+// by -gamma_a are; b from u = sin(pi x) sin(2 pi y) + x y.
 struct Laplacian {
   SparseSystem A;
   std::vector<double> b;
@@ -117,7 +117,8 @@ Laplacian dirichlet_laplacian(int n) {
         const double s = 1.0 + x * y;
         builder.add(id, 4.0 * s);
         for (const int other : {id - 1, id + 1, id - n, id + n}) builder.add(other, -s);
-        l.b.push_back(s * 5.0 * M_PI * M_PI * h * h * std::sin(M_PI * x) * std::sin(2.0 * M_PI * y));
+        l.b.push_back(s * 5.0 * M_PI * M_PI * h * h * std::sin(M_PI * x) *
+                      std::sin(2.0 * M_PI * y));
       }
       builder.end_row();
     }
@@ -144,9 +145,9 @@ TEST(BoomerAmgBicgstab, IterationsStayBoundedAsTheLaplacianIsRefinedUnlikeJacobi
   const int amg_fine = iterations(PreconditionerKind::boomeramg, 128);
   const int jacobi_coarse = iterations(PreconditionerKind::jacobi, 32);
   const int jacobi_fine = iterations(PreconditionerKind::jacobi, 128);
-  RecordProperty("amg_iterations_32_64_128",
-                 std::to_string(amg_coarse) + " " + std::to_string(amg_mid) + " " +
-                     std::to_string(amg_fine));
+  RecordProperty(
+      "amg_iterations_32_64_128",
+      std::to_string(amg_coarse) + " " + std::to_string(amg_mid) + " " + std::to_string(amg_fine));
   EXPECT_LT(amg_fine, 2 * amg_coarse);
   EXPECT_LT(amg_mid, 2 * amg_coarse);
   EXPECT_GT(jacobi_fine, 2.5 * jacobi_coarse);  // the test tells the two apart
@@ -177,12 +178,13 @@ TEST(BoomerAmgBicgstab, SetupIsRebuiltWhenIterationsExceedTheRatio) {
   const Laplacian l = dirichlet_laplacian(48);
   BoomerAmgBicgstab amg(1e-8, AmgSetupReuse{100, 1.0});
   std::vector<double> x(l.b.size(), 0.0);
-  ASSERT_TRUE(amg.solve(l.A, l.b, x, 1000).set_up);
+  const AmgSolveResult first = amg.solve(l.A, l.b, x, 1000);
+  ASSERT_TRUE(first.set_up);
   // A second solve from the first answer takes fewer iterations: the setup is kept.
   EXPECT_FALSE(amg.solve(l.A, l.b, x, 1000).set_up);
   // A strongly anisotropic matrix (x-couplings 100 times the y ones) on the same pattern: the
-  // kept isotropic hierarchy needs more iterations than the first solve on it, so the rule
-  // rebuilds the setup before the next solve.
+  // kept isotropic hierarchy needs more iterations than the first solve on it: the rule stops the
+  // reused solve at that count (ratio 1) and rebuilds the setup before the next solve.
   SparseSystem harder = l.A;
   for (std::size_t i = 0; i < harder.n_rows(); ++i) {
     if (harder.row_start[i + 1] - harder.row_start[i] == 1) continue;  // a Dirichlet row
@@ -195,6 +197,7 @@ TEST(BoomerAmgBicgstab, SetupIsRebuiltWhenIterationsExceedTheRatio) {
   std::vector<double> y(l.b.size(), 0.0);
   const AmgSolveResult reused = amg.solve(harder, l.b, y, 1000);
   ASSERT_FALSE(reused.set_up);
+  EXPECT_EQ(reused.iterations, first.iterations);
   std::fill(y.begin(), y.end(), 0.0);
   EXPECT_TRUE(amg.solve(harder, l.b, y, 1000).set_up);
 }
@@ -213,13 +216,27 @@ TEST(BoomerAmgBicgstab, WarmStartTakesFewerIterations) {
   EXPECT_LT(warm_report.iterations, cold_report.iterations);
 }
 
+TEST(BoomerAmgBicgstab, AutomaticChoiceIsJacobiBelowTheSizeAndBoomerAmgFromIt) {
+  auto options = options_for(LinearSolverKind::bicgstab, PreconditionerKind::automatic, 1e-8);
+  options.amg_min_rows = 40 * 40;
+  const auto solver = make_linear_solver(options);
+  for (const int n : {39, 40, 39}) {
+    const Laplacian l = dirichlet_laplacian(n);
+    std::vector<double> x(l.b.size(), 0.0);
+    const auto report = solver->solve(l.A, l.b, x);
+    EXPECT_TRUE(report.converged) << report.message;
+    const bool amg = report.message.find("BoomerAMG") != std::string::npos;
+    EXPECT_EQ(amg, n == 40) << report.message;
+  }
+}
+
 TEST(BoomerAmgBicgstab, FlowRunMatchesTheJacobiRunToTheSolverTolerance) {
   const auto run = [](const std::string& preconditioner) {
     const auto dir = std::filesystem::temp_directory_path() / ("sluice_test_amg_" + preconditioner);
     std::filesystem::remove_all(dir);
-    const auto scene = parse_scene(kChannel, "channel.toml",
-                                   {"pressure.preconditioner=\"" + preconditioner + "\"",
-                                    "time.end=0.3"});
+    const auto scene =
+        parse_scene(kChannel, "channel.toml",
+                    {"pressure.preconditioner=\"" + preconditioner + "\"", "time.end=0.3"});
     EXPECT_EQ(run_flow_2d(scene, {dir}), 0);
     return read_checkpoint(dir / "checkpoint.h5");
   };

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <numeric>
 #include <stdexcept>
@@ -70,7 +71,8 @@ HYPRE_IJMatrix make_matrix(const SparseSystem& A, const std::vector<HYPRE_BigInt
   HYPRE_IJMatrixSetObjectType(m, HYPRE_PARCSR);
   std::vector<HYPRE_Int> n_columns(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
-    n_columns[static_cast<std::size_t>(i)] = static_cast<HYPRE_Int>(A.row_start[i + 1] - A.row_start[i]);
+    n_columns[static_cast<std::size_t>(i)] =
+        static_cast<HYPRE_Int>(A.row_start[i + 1] - A.row_start[i]);
   }
   HYPRE_IJMatrixSetRowSizes(m, n_columns.data());
   HYPRE_IJMatrixInitialize(m);
@@ -133,12 +135,17 @@ struct BoomerAmgBicgstab::Hypre {
 BoomerAmgBicgstab::BoomerAmgBicgstab(double tolerance, AmgSetupReuse reuse)
     : hypre_(std::make_unique<Hypre>()), tolerance_(tolerance), reuse_(reuse) {
   if (reuse.max_solves < 1 || !(reuse.iteration_ratio >= 1.0)) {
-    throw std::invalid_argument("BoomerAMG setup reuse needs max_solves >= 1 and iteration ratio >= 1");
+    throw std::invalid_argument(
+        "BoomerAMG setup reuse needs max_solves >= 1 and iteration ratio >= 1");
   }
   HypreRuntime::ensure_started();
 }
 
 BoomerAmgBicgstab::~BoomerAmgBicgstab() = default;
+
+int BoomerAmgBicgstab::reuse_iteration_limit(int first_iterations) const {
+  return static_cast<int>(std::ceil(reuse_.iteration_ratio * std::max(first_iterations, 1)));
+}
 
 AmgSolveResult BoomerAmgBicgstab::solve(const SparseSystem& A, std::span<const double> b,
                                         std::span<double> x, int max_iterations, bool force_setup) {
@@ -165,24 +172,31 @@ AmgSolveResult BoomerAmgBicgstab::solve(const SparseSystem& A, std::span<const d
     h.n_rows = A.n_rows();
     h.solves_on_setup = 0;
   } else {
-    if (h.current_matrix && h.current_matrix != h.setup_matrix) HYPRE_IJMatrixDestroy(h.current_matrix);
+    if (h.current_matrix && h.current_matrix != h.setup_matrix)
+      HYPRE_IJMatrixDestroy(h.current_matrix);
   }
   h.current_matrix = matrix;
 
   HYPRE_Solver krylov = nullptr;
   HYPRE_ParCSRBiCGSTABCreate(MPI_COMM_SELF, &krylov);
   HYPRE_BiCGSTABSetTol(krylov, tolerance_);
-  HYPRE_BiCGSTABSetMaxIter(krylov, max_iterations);
+  // A reused setup gets the iterations the rule allows it; past them the caller sets up afresh.
+  const int allowed = result.set_up
+                          ? max_iterations
+                          : std::min(max_iterations, reuse_iteration_limit(h.first_iterations));
+  HYPRE_BiCGSTABSetMaxIter(krylov, allowed);
   HYPRE_BiCGSTABSetPrintLevel(krylov, 0);
   HYPRE_BiCGSTABSetPrecond(krylov, reinterpret_cast<HYPRE_PtrToSolverFcn>(HYPRE_BoomerAMGSolve),
-                           result.set_up ? reinterpret_cast<HYPRE_PtrToSolverFcn>(HYPRE_BoomerAMGSetup)
-                                         : reinterpret_cast<HYPRE_PtrToSolverFcn>(keep_setup),
+                           result.set_up
+                               ? reinterpret_cast<HYPRE_PtrToSolverFcn>(HYPRE_BoomerAMGSetup)
+                               : reinterpret_cast<HYPRE_PtrToSolverFcn>(keep_setup),
                            h.amg);
   HYPRE_ClearAllErrors();
   const auto start = std::chrono::steady_clock::now();
   HYPRE_ParCSRBiCGSTABSetup(krylov, parcsr, par_b, par_x);
   if (result.set_up) {
-    result.setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    result.setup_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   HYPRE_ParCSRBiCGSTABSolve(krylov, parcsr, par_b, par_x);
   result.hypre_error = (HYPRE_GetError() & ~HYPRE_ERROR_CONV) != 0;
@@ -198,7 +212,7 @@ AmgSolveResult BoomerAmgBicgstab::solve(const SparseSystem& A, std::span<const d
   result.solves_on_setup = ++h.solves_on_setup;
   if (result.set_up) h.first_iterations = iterations;
   h.stale = result.hypre_error ||
-            iterations > reuse_.iteration_ratio * std::max(h.first_iterations, 1);
+            (!result.set_up && iterations >= reuse_iteration_limit(h.first_iterations));
   return result;
 }
 

@@ -13,9 +13,10 @@
 namespace sluice {
 
 // When a kept setup is rebuilt: after max_solves solves on it (the one right after the setup
-// included; 1 rebuilds it for every solve), or before the next solve when a solve took more than
-// iteration_ratio times the iterations of the first solve on that setup, or when the number of
-// rows changed (the hierarchy no longer fits).
+// included; 1 rebuilds it for every solve), or when the number of rows changed (the hierarchy no
+// longer fits). A solve on a reused setup may take ceil(iteration_ratio x the iterations of the
+// first solve on it); one that needs that many drops the setup, and one that does not converge
+// within them is left to the caller to repeat on a fresh setup.
 struct AmgSetupReuse {
   int max_solves = 1;
   double iteration_ratio = 2.0;
@@ -23,10 +24,10 @@ struct AmgSetupReuse {
 
 struct AmgSolveResult {
   int iterations = 0;
-  bool set_up = false;          // this solve built a new AMG setup
-  int solves_on_setup = 0;      // this solve's place on its setup, 1 right after the setup
-  double setup_seconds = 0.0;   // spent building the setup, 0 when it was reused
-  bool hypre_error = false;     // hypre returned an error other than "did not converge"
+  bool set_up = false;         // this solve built a new AMG setup
+  int solves_on_setup = 0;     // this solve's place on its setup, 1 right after the setup
+  double setup_seconds = 0.0;  // spent building the setup, 0 when it was reused
+  bool hypre_error = false;    // hypre returned an error other than "did not converge"
 };
 
 class BoomerAmgBicgstab {
@@ -43,6 +44,8 @@ class BoomerAmgBicgstab {
                        int max_iterations, bool force_setup = false);
 
  private:
+  int reuse_iteration_limit(int first_iterations) const;
+
   struct Hypre;
   std::unique_ptr<Hypre> hypre_;
   double tolerance_;

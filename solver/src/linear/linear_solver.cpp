@@ -1,10 +1,8 @@
 // Bi-CGSTAB (Eigen) with Jacobi or ILUT preconditioning, hypre's Bi-CGSTAB with BoomerAMG, and
-// UMFPACK's sparse LU through Eigen, behind one interface; see linear_solver.hpp. Every solver's verdict rests on the residual
-// recomputed from the returned x, because Eigen's Bi-CGSTAB stops on its recursively updated
-// residual, which drifts from the true one.
+// UMFPACK's sparse LU through Eigen, behind one interface; see linear_solver.hpp. Every solver's
+// verdict rests on the residual recomputed from the returned x, because Bi-CGSTAB stops on its
+// recursively updated residual, which drifts from the true one.
 #include "linear_solver.hpp"
-
-#include "boomeramg_bicgstab.hpp"
 
 #include <umfpack.h>
 
@@ -18,6 +16,8 @@
 #include <cstdio>
 #include <stdexcept>
 #include <string_view>
+
+#include "boomeramg_bicgstab.hpp"
 
 namespace sluice {
 
@@ -329,9 +329,9 @@ class BoomerAmgSolver final : public CheckedLinearSolver {
           amg_.solve(A, b_s, x, options_.max_iterations - iterations, force_setup);
       iterations += r.iterations;
       setup_seconds += r.setup_seconds;
-      setup_text = r.set_up ? "new AMG setup"
-                            : "AMG setup reused, solve " + std::to_string(r.solves_on_setup) +
-                                  " on it";
+      setup_text = r.set_up
+                       ? "new AMG setup"
+                       : "AMG setup reused, solve " + std::to_string(r.solves_on_setup) + " on it";
       return r;
     };
     double residual = relative_residual(A, b_s, x, b_s_norm);
@@ -372,9 +372,33 @@ class BoomerAmgSolver final : public CheckedLinearSolver {
   BoomerAmgBicgstab amg_;
 };
 
-std::unique_ptr<LinearSolver> make_boomeramg(const LinearSolverOptions& options,
-                                             std::string_view) {
+std::unique_ptr<LinearSolver> make_boomeramg(const LinearSolverOptions& options, std::string_view) {
   return std::make_unique<BoomerAmgSolver>(options, "hypre Bi-CGSTAB (BoomerAMG)");
+}
+
+std::unique_ptr<LinearSolver> make_jacobi(const LinearSolverOptions& options);
+
+// Jacobi below options.amg_min_rows rows, BoomerAMG from there; each made when first needed, so a
+// run that stays small never starts MPI.
+class SizeSwitchedSolver final : public LinearSolver {
+ public:
+  explicit SizeSwitchedSolver(const LinearSolverOptions& options) : options_(options) {}
+
+  SolveReport solve(const SparseSystem& A, std::span<const double> b,
+                    std::span<double> x) override {
+    const bool large = A.n_rows() >= static_cast<std::size_t>(options_.amg_min_rows);
+    auto& solver = large ? amg_ : jacobi_;
+    if (!solver) solver = large ? make_boomeramg(options_, "") : make_jacobi(options_);
+    return solver->solve(A, b, x);
+  }
+
+ private:
+  const LinearSolverOptions options_;
+  std::unique_ptr<LinearSolver> jacobi_, amg_;
+};
+
+std::unique_ptr<LinearSolver> make_automatic(const LinearSolverOptions& options, std::string_view) {
+  return std::make_unique<SizeSwitchedSolver>(options);
 }
 
 template <class Preconditioner>
@@ -394,7 +418,13 @@ constexpr std::array kPreconditioners{
     PreconditionerEntry{PreconditionerKind::jacobi, &make_bicgstab<JacobiPreconditioner>},
     PreconditionerEntry{PreconditionerKind::ilut, &make_bicgstab<IlutPreconditioner>},
     PreconditionerEntry{PreconditionerKind::boomeramg, &make_boomeramg},
+    PreconditionerEntry{PreconditionerKind::automatic, &make_automatic},
 };
+
+std::unique_ptr<LinearSolver> make_jacobi(const LinearSolverOptions& options) {
+  return make_bicgstab<JacobiPreconditioner>(options,
+                                             preconditioner_name(PreconditionerKind::jacobi));
+}
 
 void check_options(const LinearSolverOptions& options) {
   if (!(options.tolerance > 0.0) || !std::isfinite(options.tolerance)) {
@@ -410,10 +440,12 @@ void check_options(const LinearSolverOptions& options) {
                                 format_g(options.ilut_drop_tolerance) + " and " +
                                 std::to_string(options.ilut_fill_factor));
   }
-  if (options.amg_setup_reuse < 1 || !(options.amg_refresh_ratio >= 1.0)) {
-    throw std::invalid_argument("BoomerAMG needs setup reuse >= 1 and refresh ratio >= 1, got " +
-                                std::to_string(options.amg_setup_reuse) + " and " +
-                                format_g(options.amg_refresh_ratio));
+  if (options.amg_setup_reuse < 1 || !(options.amg_refresh_ratio >= 1.0) ||
+      options.amg_min_rows < 1) {
+    throw std::invalid_argument(
+        "BoomerAMG needs setup reuse >= 1, refresh ratio >= 1 and min rows >= 1, got " +
+        std::to_string(options.amg_setup_reuse) + ", " + format_g(options.amg_refresh_ratio) +
+        " and " + std::to_string(options.amg_min_rows));
   }
 }
 

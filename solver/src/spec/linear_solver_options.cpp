@@ -26,6 +26,7 @@ constexpr std::array kPreconditioners{
     PreconditionerEntry{PreconditionerKind::jacobi, "jacobi"},
     PreconditionerEntry{PreconditionerKind::ilut, "ilut"},
     PreconditionerEntry{PreconditionerKind::boomeramg, "boomeramg"},
+    PreconditionerEntry{PreconditionerKind::automatic, "auto"},
 };
 
 template <class Entries>

@@ -526,12 +526,13 @@ FlowSpec read_flow(toml::table& root, TableReader& top, const std::string& file)
     TableReader r(top.subtable_or_empty("pressure"), "pressure", file);
     auto& s = flow.pressure.solver;
     s.kind = parse_enum<LinearSolverKind>(r, "solver", "bicgstab", linear_solver_kind);
-    s.preconditioner = parse_enum<PreconditionerKind>(r, "preconditioner", "jacobi", preconditioner_kind);
+    s.preconditioner = parse_enum<PreconditionerKind>(r, "preconditioner", "auto", preconditioner_kind);
     s.tolerance = r.positive("tolerance", 1e-8);
     if (s.tolerance >= 1.0) r.fail("tolerance", "= " + format_number(s.tolerance) + " must be < 1");
     s.max_iterations = static_cast<int>(r.integer_in("max_iterations", 5000, 1, 1000000000));
     s.amg_setup_reuse = static_cast<int>(r.integer_in("amg_setup_reuse", s.amg_setup_reuse, 1, 1000000));
     s.amg_refresh_ratio = r.positive("amg_refresh_ratio", s.amg_refresh_ratio);
+    s.amg_min_rows = static_cast<int>(r.integer_in("amg_min_rows", s.amg_min_rows, 1, 2000000000));
     if (s.amg_refresh_ratio < 1.0) r.fail("amg_refresh_ratio", "= " + format_number(s.amg_refresh_ratio) + " must be >= 1");
     flow.pressure.gradient = one_of<PressureGradient>(r, "gradient", "G-renormalised",
                                                       {{"G+", PressureGradient::plus},

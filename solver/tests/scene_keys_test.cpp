@@ -79,6 +79,7 @@ tolerance = 1e-8
 max_iterations = 100
 amg_setup_reuse = 4
 amg_refresh_ratio = 2.5
+amg_min_rows = 1000
 gradient = "G-"
 consistent_laplacian = true
 inflow_neumann = true
@@ -299,7 +300,8 @@ TEST(SceneKeys, SolverChoicesListTheNamesTheParserAccepts) {
     return out;
   };
   std::set<std::string> preconditioners;
-  for (const auto kind : {PreconditionerKind::jacobi, PreconditionerKind::ilut, PreconditionerKind::boomeramg})
+  for (const auto kind : {PreconditionerKind::jacobi, PreconditionerKind::ilut, PreconditionerKind::boomeramg,
+                          PreconditionerKind::automatic})
     preconditioners.insert(std::string(preconditioner_name(kind)));
   EXPECT_EQ(names(range_of("pressure.preconditioner")), preconditioners);
   for (const auto& name : names(range_of("pressure.solver"))) EXPECT_NO_THROW(linear_solver_kind(name)) << name;

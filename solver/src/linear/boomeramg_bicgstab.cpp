@@ -58,12 +58,6 @@ class HypreRuntime {
 // The preconditioner's setup in a solve that reuses the kept one.
 HYPRE_Int keep_setup(HYPRE_Solver, HYPRE_Matrix, HYPRE_Vector, HYPRE_Vector) { return 0; }
 
-std::vector<HYPRE_BigInt> row_indices(std::size_t n) {
-  std::vector<HYPRE_BigInt> rows(n);
-  std::iota(rows.begin(), rows.end(), 0);
-  return rows;
-}
-
 HYPRE_IJMatrix make_matrix(const SparseSystem& A, const std::vector<HYPRE_BigInt>& rows) {
   const int n = static_cast<int>(A.n_rows());
   HYPRE_IJMatrix m = nullptr;
@@ -116,6 +110,7 @@ struct BoomerAmgBicgstab::Hypre {
   HYPRE_IJMatrix setup_matrix = nullptr;
   HYPRE_IJMatrix current_matrix = nullptr;
   std::size_t n_rows = 0;
+  std::vector<HYPRE_BigInt> rows;  // 0, 1, ..., n - 1: the global row numbers of the one rank
   int solves_on_setup = 0;
   int first_iterations = 0;
   bool stale = true;
@@ -154,7 +149,11 @@ AmgSolveResult BoomerAmgBicgstab::solve(const SparseSystem& A, std::span<const d
   if (force_setup || h.stale || h.n_rows != A.n_rows() || h.solves_on_setup >= reuse_.max_solves) {
     h.drop();
   }
-  const std::vector<HYPRE_BigInt> rows = row_indices(A.n_rows());
+  if (h.rows.size() != A.n_rows()) {  // kept from solve to solve: no allocation per step
+    h.rows.resize(A.n_rows());
+    std::iota(h.rows.begin(), h.rows.end(), 0);
+  }
+  const std::vector<HYPRE_BigInt>& rows = h.rows;
   HYPRE_IJMatrix matrix = make_matrix(A, rows);
   HYPRE_IJVector rhs = make_vector(b, rows);
   HYPRE_IJVector solution = make_vector(x, rows);

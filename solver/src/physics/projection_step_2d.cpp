@@ -363,10 +363,12 @@ void ProjectionStep2D::advect_and_shift(double dt, EnergyBudget& energy) {
   auto& p = disc_.particles;
   const auto view = disc_.view();
   const double A = flow_.shifting.coefficient * disc_.kernel.h();
-  std::vector<Vec2> shift(p.size(), Vec2::Zero());
+  std::vector<Vec2>& shift = shift_work_;
+  shift.assign(p.size(), Vec2::Zero());
   const auto n = static_cast<std::ptrdiff_t>(p.size());
   if (A > 0.0) {
-    std::vector<Vec2> deficit(p.size(), Vec2::Zero());
+    std::vector<Vec2>& deficit = deficit_work_;
+    deficit.assign(p.size(), Vec2::Zero());
 #pragma omp parallel for schedule(static)
     for (std::ptrdiff_t ia = 0; ia < n; ++ia) {
       const auto a = static_cast<std::size_t>(ia);

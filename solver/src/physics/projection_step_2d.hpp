@@ -107,6 +107,7 @@ class ProjectionStep2D {
   std::vector<double> pressure_solution_;
   PressurePoissonSystem ppe_;  // reused from step to step
   std::vector<Vec2> previous_pressure_gradient_;  // G{p^n} for the consistent Laplacian
+  std::vector<Vec2> shift_work_, deficit_work_;  // the shifting's, kept: no allocation per step
   std::vector<Mat<2>> inverse_moment_;  // M_a^-1 of the renormalised gradient, this step's positions
 };
 

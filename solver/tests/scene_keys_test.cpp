@@ -139,6 +139,7 @@ points = [[1.0, 0.0], [1.0, 1.0]]
 [[boundary]]
 name = "top"
 points = [[1.0, 1.0], [0.0, 1.0]]
+velocity = [0.5, 0.0]
 [[boundary]]
 name = "inlet"
 kind = "velocity"

@@ -249,6 +249,7 @@ BoundaryMesh2D build_boundary_mesh_2d(std::span<const PolylineSpec> input, doubl
       mesh.segment_normal.push_back(Vec2(-e.y(), e.x()) / e.norm());
       mesh.segment_kind.push_back(polylines[i].kind);
       mesh.segment_polyline.push_back(static_cast<int>(i));
+      mesh.segment_wall_velocity.push_back(polylines[i].kind == BoundaryKind::wall ? polylines[i].wall_velocity : Vec2::Zero());
     }
   }
   mesh.vertex_segments.assign(mesh.n_vertices(), {-1, -1});
@@ -268,6 +269,23 @@ BoundaryMesh2D build_boundary_mesh_2d(std::span<const PolylineSpec> input, doubl
     }
     mesh.vertex_kind[v] = k_out;
     mesh.vertex_polyline[v] = l_out;
+  }
+  mesh.vertex_wall_velocity.assign(mesh.n_vertices(), Vec2::Zero());
+  for (std::size_t v = 0; v < mesh.n_vertices(); ++v) {
+    if (mesh.vertex_kind[v] != BoundaryKind::wall) continue;
+    const auto [s_in, s_out] = mesh.vertex_segments[v];
+    const bool wall_in = mesh.segment_kind[s_in] == BoundaryKind::wall;
+    const bool wall_out = mesh.segment_kind[s_out] == BoundaryKind::wall;
+    const Vec2 u_in = mesh.segment_wall_velocity[s_in], u_out = mesh.segment_wall_velocity[s_out];
+    if (!wall_in || !wall_out || u_in == u_out) {
+      // one wall beside an opening, or two walls that move together
+      mesh.vertex_wall_velocity[v] = wall_in ? u_in : u_out;
+      continue;
+    }
+    const Vec2 e_in = (mesh.segment_end(s_in) - mesh.segment_start(s_in)).normalized();
+    const Vec2 e_out = (mesh.segment_end(s_out) - mesh.segment_start(s_out)).normalized();
+    const bool collinear = std::abs(cross(e_in, e_out)) < 1e-9 && e_in.dot(e_out) > 0.0;
+    mesh.vertex_wall_velocity[v] = collinear ? Vec2(0.5 * (u_in + u_out)) : Vec2(Vec2::Zero());
   }
   mesh.vertex_angle.resize(mesh.n_vertices());
   mesh.vertex_volume.resize(mesh.n_vertices());

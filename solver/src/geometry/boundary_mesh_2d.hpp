@@ -45,6 +45,13 @@ struct BoundaryMesh2D {
   std::vector<BoundaryKind> vertex_kind;
   std::vector<int> vertex_polyline;
   std::vector<double> vertex_arc;
+  // Wall velocities (PolylineSpec::wall_velocity), zero on openings. A segment moves with its
+  // polyline. A wall vertex moves with its wall segments where they agree; where two walls of
+  // different velocities meet (a lid and a side wall of a cavity) it takes the part of their mean
+  // that is tangential to both segments: the mean where they are collinear, zero at a corner, so
+  // that no segment sees a velocity through itself (the corner singularity is left at rest).
+  std::vector<Vec2> segment_wall_velocity;
+  std::vector<Vec2> vertex_wall_velocity;
 
   std::size_t n_vertices() const { return vertex.size(); }
   std::size_t n_segments() const { return segment_vertices.size(); }

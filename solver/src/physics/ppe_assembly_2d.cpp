@@ -44,11 +44,19 @@ void assemble_pressure_poisson_2d(const UsawDiscretisation2D& disc,
     const auto [v0, v1] = mesh.segment_vertices[s];
     v_s[s] =
         0.5 * (predicted[disc.particle_of_vertex[v0]] + predicted[disc.particle_of_vertex[v1]]);
-    // eq. (14) on walls (v_wall = 0); (dp/dn)_s = 0 on velocity openings (eq. 19); pressure
+    // eq. (14) on walls, (dp/dn)_s = rho/dt (v~_s - v_wall) . n_s with v_wall the mean of the
+    // vertices' wall velocities (zero at rest; tangential, so its part is round-off: the scene
+    // refuses a normal component and a corner vertex between walls of different velocities is
+    // at rest, boundary_mesh_2d.hpp); (dp/dn)_s = 0 on velocity openings (eq. 19); pressure
     // openings enter the matrix below (eq. 28)
-    dpdn_s[s] = mesh.segment_kind[s] == BoundaryKind::wall
-                    ? rho / dt * v_s[s].dot(mesh.segment_normal[s])
-                    : 0.0;
+    if (mesh.segment_kind[s] == BoundaryKind::wall) {
+      const Vec2 v_wall = mesh.vertex_wall_velocity.empty()
+                              ? Vec2(Vec2::Zero())
+                              : Vec2(0.5 * (mesh.vertex_wall_velocity[v0] + mesh.vertex_wall_velocity[v1]));
+      dpdn_s[s] = rho / dt * (v_s[s] - v_wall).dot(mesh.segment_normal[s]);
+    } else {
+      dpdn_s[s] = 0.0;
+    }
     if (mesh.segment_kind[s] == BoundaryKind::velocity && options.inflow_neumann) {
       const auto imposed = [&](int v) {
         const auto a =

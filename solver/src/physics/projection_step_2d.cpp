@@ -11,6 +11,7 @@
 #include "neighbour_list.hpp"
 #include "ppe_assembly_2d.hpp"
 #include "usaw_operators.hpp"
+#include "viscous_term_2d.hpp"
 
 namespace sluice {
 namespace {
@@ -157,7 +158,8 @@ void ProjectionStep2D::invert_gradient_moments() {
 }
 
 // Stage 2: v~ = v + dt (nu L{u} + g) on free particles (eq. 13, third line, B = nu constant);
-// the wall term uses (du/dn)_as = (u_a - u_s) / dr_as with dr_as = max(r_as . n_s, dr) (eq. 21).
+// the wall term uses (du/dn)_as = (u_a - u_s) / dr_as with dr_as = max(r_as . n_s, dr) (eq. 21),
+// u_s the wall's velocity (viscous_term_2d.hpp).
 // The budget's viscous and body-force work; energy.kinetic follows E_k through the velocity
 // stages (E_k^n on entry here, E_k^{n+1} after the last).
 void ProjectionStep2D::predict_velocity(double dt, EnergyBudget& energy) {
@@ -182,24 +184,14 @@ void ProjectionStep2D::predict_free_and_vertex_velocities(double dt) {
   for (std::ptrdiff_t ia = 0; ia < n; ++ia) {
     const auto a = static_cast<std::size_t>(ia);
     if (!is_free(p, a)) {
-      // A fixed wall vertex has v = 0, its predicted velocity carries the body force; an open vertex
-      // carries the velocity its opening imposes (eqs 19, 26).
-      predicted_[a] = open_.is_open_vertex(a) ? open_.vertex_velocity(a) : Vec2(dt * g);
+      // A wall vertex keeps its wall's velocity (zero at rest), its predicted velocity carries the
+      // body force; an open vertex carries the velocity its opening imposes (eqs 19, 26).
+      predicted_[a] = open_.is_open_vertex(a)
+                          ? open_.vertex_velocity(a)
+                          : Vec2(disc_.mesh.vertex_wall_velocity[static_cast<std::size_t>(p.vertex_id[a])] + dt * g);
       continue;
     }
-    const auto wall_shear = [&](std::size_t, int s) {
-      const BoundaryKind kind = disc_.mesh.segment_kind[s];
-      if (kind == BoundaryKind::pressure) return Vec2(Vec2::Zero());  // (du/dn)_s = 0, eq. (25)
-      const double normal_distance = disc_.r_a_to_segment_start(a, s).dot(disc_.mesh.segment_normal[s]);
-      Vec2 u_s = Vec2::Zero();
-      if (kind == BoundaryKind::velocity) {
-        const auto [v0, v1] = disc_.mesh.segment_vertices[s];
-        u_s = 0.5 * (p.velocity[disc_.particle_of_vertex[v0]] + p.velocity[disc_.particle_of_vertex[v1]]);
-      }
-      return Vec2((p.velocity[a] - u_s) / std::max(normal_distance, dr_));
-    };
-    const Vec2 lap = (laplacian_pairs<2, Vec2>(view, {}, p.velocity, a) +
-                      laplacian_boundary_with<2, Vec2>(view, wall_shear, a)) / p.gamma[a];
+    const Vec2 lap = velocity_laplacian_2d(disc_, p.velocity, a, dr_);  // eqs (12), (20), (21)
     viscous_increment_[a] = dt * nu * lap;
     predicted_[a] = p.velocity[a] + viscous_increment_[a] + dt * g;
   }

@@ -17,8 +17,9 @@
 //      gradient sum_b V_b grad w_ab - grad gamma_a, which vanishes on a uniform lattice at a wall;
 //   6b. openings: particles in and out, vertex masses (eqs 15-18, open_boundaries_2d.hpp);
 //   7. neighbour lists and gamma for the new positions.
-// Walls are fixed: vertex particles keep v = 0 and their predicted velocity is v~_v = dt g, so
-// (dp/dn)_s = rho g . n_s and the hydrostatic state is exact.
+// Walls have a fixed shape: a wall vertex keeps its wall's velocity u_w (zero at rest; a sliding
+// wall's is tangential, boundary_spec.hpp) and its predicted velocity is v~_v = u_w + dt g, so
+// (dp/dn)_s = rho/dt (v~_s - u_w) . n_s = rho g . n_s and the hydrostatic state is exact.
 #pragma once
 
 #include <memory>

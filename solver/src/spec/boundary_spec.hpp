@@ -55,6 +55,10 @@ struct PolylineSpec {
   BoundaryKind kind = BoundaryKind::wall;
   bool refine = true;   // split each edge into round(L / dr) segments; else edges are segments
   OpeningSpec opening;  // for kind velocity or pressure
+  // A wall's velocity (m/s): a fixed shape sliding along itself (a lid, a plate), so tangential to
+  // every edge (the scene reader refuses a normal component). It enters the no-slip terms: the
+  // vertex velocities and the wall shear (u_a - u_wall) / dr_as of eqs (20), (21).
+  Vec2 wall_velocity = Vec2::Zero();
 };
 
 }  // namespace sluice

@@ -436,6 +436,27 @@ PolylineSpec read_boundary(toml::table& t, const std::string& path, const std::s
   } else {
     r.fail("shape", "= \"" + shape + "\" is not a shape (known: polyline, box)");
   }
+  if (line.kind == BoundaryKind::wall) {
+    // A sliding wall of fixed shape (a lid, a plate): the velocity must lie along every edge, so
+    // that the wall keeps its place (a normal component would move the shape, which is not done).
+    line.wall_velocity = r.point("velocity", Vec2::Zero());
+    const Vec2 u = line.wall_velocity;  // finite: the reader refuses a non-finite point
+    const std::size_t n = line.points.size();
+    const std::size_t n_edges = line.closed ? n : n - 1;
+    for (std::size_t k = 0; k < n_edges && u != Vec2::Zero(); ++k) {
+      const Vec2 e = line.points[(k + 1) % n] - line.points[k];
+      if (e.norm() == 0.0) continue;  // the mesh reports a repeated point
+      const double normal = std::abs(cross(e, u)) / e.norm();
+      if (normal > 1e-9 * u.norm()) {
+        r.fail("velocity", "= " + format_point<2>(u) + " has a component " + format_number(normal) +
+                               " m/s normal to edge " + std::to_string(k) + " from " + format_point<2>(line.points[k]) +
+                               " to " + format_point<2>(line.points[(k + 1) % n]) +
+                               ": a wall may only slide along itself (every edge parallel to its velocity)");
+      }
+    }
+  } else if (r.has("velocity")) {
+    r.fail("velocity", "is a key of kind = \"wall\" only (an opening prescribes its speed)");
+  }
   r.finish();
   return line;
 }

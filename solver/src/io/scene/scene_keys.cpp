@@ -46,6 +46,8 @@ constexpr SceneKey kKeys[] = {
      "pressure opening, condition = hydrostatic: free-surface elevation along -g"},
     {"boundary[].celerity", "number", "required", "> 0", "m/s",
      "pressure opening, condition = radiative: celerity C of eq. (23)"},
+    {"boundary[].velocity", "point", "[0.0, 0.0]", "finite; along every edge", "m/s",
+     "wall: the velocity of a wall sliding along itself (a lid, a plate), in the no-slip terms"},
     {"boundary[].refine", "boolean", "true", "", "",
      "split segments to about dr; false: segments must be at most 1.5 dr"},
     {"boundary[].shape", "string", "\"polyline\"", "polyline, box", "", "how the points are given"},

@@ -40,7 +40,9 @@ bool is_free(const Particles<2>& p, std::size_t a) { return p.kind[a] == Particl
 
 ProjectionStep2D::ProjectionStep2D(UsawDiscretisation2D& disc, const FlowSpec& flow, double dr)
     : disc_(disc), flow_(flow), dr_(dr), linear_solver_(make_linear_solver(flow.pressure.solver)),
-      open_(disc, flow.fluid.rho, flow.fluid.gravity, dr) {}
+      open_(disc, flow.fluid.rho, flow.fluid.gravity, dr) {
+  for (const Vec2& u : disc_.mesh.segment_wall_velocity) any_moving_wall_ = any_moving_wall_ || u != Vec2::Zero();
+}
 
 double ProjectionStep2D::allowed_dt() const {
   const auto& p = disc_.particles;
@@ -327,11 +329,12 @@ bool ProjectionStep2D::keep_off_the_walls(std::size_t a) {
 
 // Removes from v the part into every wall segment within `within` of particle a (v . n_s >= 0
 // after); true when it removed any.
-bool ProjectionStep2D::remove_part_into_walls(std::size_t a, Vec2& v, double within) const {
+bool ProjectionStep2D::remove_part_into_walls(std::size_t a, Vec2& v, double within, bool moving_only) const {
   const auto& mesh = disc_.mesh;
   bool removed = false;
   for (const int s : disc_.segment_pairs.of(a)) {
     if (mesh.segment_kind[s] != BoundaryKind::wall) continue;
+    if (moving_only && mesh.segment_wall_velocity[s] == Vec2::Zero()) continue;
     const Vec2 image = mesh.segment_start(s) + disc_.r_a_to_segment_start(a, s);
     if (distance_to_segment(image, mesh.segment_start(s), mesh.segment_end(s)) >= within) continue;
     const Vec2& n = mesh.segment_normal[s];
@@ -390,6 +393,12 @@ void ProjectionStep2D::advect_and_shift(double dt, EnergyBudget& energy) {
         // a wall the part into the wall is removed.
         remove_part_into_walls(a, displacement, dr_);
       }
+      // Beside a moving wall |v_a| is about the wall's speed, so the shift is as large as in the
+      // bulk, and its part into the wall (grad C still carries the lattice's mismatch with the wall)
+      // pushed the first row through a cavity's lid (a particle left at t = 3.7 at L/dr = 25); at
+      // a wall at rest |v_a| and the shift vanish there. Within one spacing of a moving wall the
+      // part into it is removed (walls at rest: nothing changes).
+      if (any_moving_wall_) remove_part_into_walls(a, displacement, dr_, /*moving_only=*/true);
       shift[a] = displacement;
     }
   }

@@ -14,7 +14,8 @@
 //      (see PressureGradient in flow_spec.hpp);
 //      within dr/2 of a wall the velocity into it is removed (a counted safeguard);
 //   6. advection r += dt v, plus Fickian shifting (Lind et al. 2012) with the USAW concentration
-//      gradient sum_b V_b grad w_ab - grad gamma_a, which vanishes on a uniform lattice at a wall;
+//      gradient sum_b V_b grad w_ab - grad gamma_a, which vanishes on a uniform lattice at a wall
+//      (within dr of a moving wall the shift's part into it is removed);
 //   6b. openings: particles in and out, vertex masses (eqs 15-18, open_boundaries_2d.hpp);
 //   7. neighbour lists and gamma for the new positions.
 // Walls have a fixed shape: a wall vertex keeps its wall's velocity u_w (zero at rest; a sliding
@@ -91,7 +92,8 @@ class ProjectionStep2D {
   void correct_velocity(double dt, EnergyBudget& energy);
   int keep_off_the_walls(EnergyBudget& energy);  // returns how many particles it held
   bool keep_off_the_walls(std::size_t a);
-  bool remove_part_into_walls(std::size_t a, Vec2& v, double within) const;
+  // moving_only: only the walls that move (BoundaryMesh2D::segment_wall_velocity not zero)
+  bool remove_part_into_walls(std::size_t a, Vec2& v, double within, bool moving_only = false) const;
   void advect_and_shift(double dt, EnergyBudget& energy);
   void exchange_mass_at_openings(double dt, std::int64_t step, EnergyBudget& energy);
   void refresh_neighbours(std::int64_t step);
@@ -101,6 +103,7 @@ class ProjectionStep2D {
   const FlowSpec& flow_;
   double dr_;
   double previous_dt_ = 0.0;  // 0: no step yet
+  bool any_moving_wall_ = false;  // a wall of the scene slides (boundary_spec.hpp)
   std::unique_ptr<LinearSolver> linear_solver_;
   OpenBoundaries2D open_;
   std::vector<Vec2> predicted_;           // v~ on every particle

@@ -256,6 +256,15 @@ void expect_restart_reproduces(const std::string& scene, const std::string& name
 
 TEST(FlowRun2D, ResumedRunReproducesTheUninterruptedOne) { expect_restart_reproduces(kChannel, "channel"); }
 
+TEST(FlowRun2D, ResumedRunWithAMovingWallReproducesTheUninterruptedOne) {
+  // The top plate slides (Couette start-up on top of the body force): its vertex particles keep
+  // their velocity through the checkpoint, and the shift beside it is guarded the same way.
+  std::string scene = kChannel;
+  const std::string top = "points = [[0.5, 1.0], [0.0, 1.0]]\n";
+  scene.replace(scene.find(top), top.size(), top + "velocity = [1.0, 0.0]\n");
+  expect_restart_reproduces(scene, "moving_wall");
+}
+
 TEST(FlowRun2D, ResumedRunWithOpeningsReproducesTheUninterruptedOne) {
   // Particles are created and removed, vertex masses change, the ledger accumulates.
   expect_restart_reproduces(kOpenChannel, "open");

@@ -37,7 +37,8 @@ UsawDiscretisation2D channel(double u_bottom, double u_top) {
   walls[1].name = "top";
   walls[1].points = {{kWidth, kH}, {0.0, kH}};
   walls[1].wall_velocity = Vec2(u_top, 0.0);
-  const std::vector<FluidRegionSpec> water = {{"water", {{0, 0}, {kWidth, 0}, {kWidth, kH}, {0, kH}}}};
+  const std::vector<FluidRegionSpec> water = {
+      {"water", {{0, 0}, {kWidth, 0}, {kWidth, kH}, {0, kH}}}};
   auto mesh = build_boundary_mesh_2d(walls, kDr, "t", periodicity);
   const auto fluid = fill_fluid_2d(water, mesh, kDr, LatticeOptions{}, "t", periodicity);
   return make_usaw_discretisation_2d(std::move(mesh), fluid, kDr, 2.0 * kDr, "t", periodicity);
@@ -52,7 +53,8 @@ void set_free_velocity(UsawDiscretisation2D& d, auto u_of_y) {
 }
 
 TEST(MovingWall2D, VerticesAndSegmentsMoveWithTheirWallAndCornersBetweenTwoVelocitiesRest) {
-  // A lid-driven cavity: the lid (1,1) -> (0,1) slides at U = 2 along x, the other three sides rest.
+  // A lid-driven cavity: the lid (1,1) -> (0,1) slides at U = 2 along x, the other three sides
+  // rest.
   std::vector<PolylineSpec> walls(2);
   walls[0].name = "sides";
   walls[0].points = {{0.0, 1.0}, {0.0, 0.0}, {1.0, 0.0}, {1.0, 1.0}};
@@ -81,12 +83,15 @@ TEST(MovingWall2D, VerticesAndSegmentsMoveWithTheirWallAndCornersBetweenTwoVeloc
   periodicity.periodic[0] = true;
   periodicity.length = Vec2(2.0, 0.0);
   std::vector<PolylineSpec> plates(3);
-  plates[0] = {"slow", {{0.0, 0.0}, {1.0, 0.0}}, false, BoundaryKind::wall, true, {}, Vec2(1.0, 0.0)};
-  plates[1] = {"fast", {{1.0, 0.0}, {2.0, 0.0}}, false, BoundaryKind::wall, true, {}, Vec2(3.0, 0.0)};
+  plates[0] = {"slow",        {{0.0, 0.0}, {1.0, 0.0}}, false, BoundaryKind::wall, true, {},
+               Vec2(1.0, 0.0)};
+  plates[1] = {"fast",        {{1.0, 0.0}, {2.0, 0.0}}, false, BoundaryKind::wall, true, {},
+               Vec2(3.0, 0.0)};
   plates[2] = {"top", {{2.0, 1.0}, {0.0, 1.0}}, false, BoundaryKind::wall, true, {}, Vec2::Zero()};
   const auto joint = build_boundary_mesh_2d(plates, 0.1, "t", periodicity);
   for (std::size_t v = 0; v < joint.n_vertices(); ++v) {
-    const bool joint_vertex = (joint.vertex[v] - Vec2(1.0, 0.0)).norm() < 1e-12 || joint.vertex[v].norm() < 1e-12;
+    const bool joint_vertex =
+        (joint.vertex[v] - Vec2(1.0, 0.0)).norm() < 1e-12 || joint.vertex[v].norm() < 1e-12;
     if (joint_vertex) {
       EXPECT_EQ(joint.vertex_wall_velocity[v], Vec2(2.0, 0.0));
     }
@@ -109,8 +114,8 @@ TEST(MovingWall2D, TheDiscretisationGivesWallVerticesTheirWallsVelocity) {
 // Steady Couette flow u = U y / H between a plate at rest and one sliding at U: the wall term of
 // eq. (20) sees the moving plate, (du/dn)_as = (u_a - U) / (H - y_a) = -U / H towards the top plate
 // (n_s = -e_y) and u_a / y_a = U / H towards the bottom plate, exact wherever the normal distance
-// is at least dr (eq. 21 floors it at dr: the first row, at dr/2, sees half of it), and the pair sum
-// of a linear field vanishes in the bulk (beyond 2h from the plates) by the lattice's symmetry.
+// is at least dr (eq. 21 floors it at dr: the first row, at dr/2, sees half of it), and the pair
+// sum of a linear field vanishes in the bulk (beyond 2h from the plates) by the lattice's symmetry.
 TEST(MovingWall2D, CouetteShearIsExactBeyondOneSpacingAndTheBulkFeelsNoViscousForce) {
   constexpr double kU = 1.0;
   auto d = channel(0.0, kU);
@@ -149,7 +154,8 @@ TEST(MovingWall2D, CouetteShearIsExactBeyondOneSpacingAndTheBulkFeelsNoViscousFo
     if (at_rest.particles.kind[a] != ParticleKind::free) continue;
     for (const int s : at_rest.segment_pairs.of(a)) {
       if (at_rest.mesh.segment_polyline[s] != 1) continue;
-      const double distance = at_rest.r_a_to_segment_start(a, s).dot(at_rest.mesh.segment_normal[s]);
+      const double distance =
+          at_rest.r_a_to_segment_start(a, s).dot(at_rest.mesh.segment_normal[s]);
       const Vec2 shear = wall_shear_2d(at_rest, at_rest.particles.velocity, a, s, kDr);
       EXPECT_NEAR(shear.x(), at_rest.particles.velocity[a].x() / std::max(distance, kDr), 1e-12);
     }
@@ -180,8 +186,10 @@ TEST(MovingWall2D, AChannelMovingWithItsWallsIsTheChannelAtRest) {
   const std::vector<Vec2> no_gradient(p.size(), Vec2::Zero());
   const OpenBoundaries2D open_moving(moving, kRho, g, kDr), open_rest(rest, kRho, g, kDr);
   PressurePoissonSystem a_moving, a_rest;
-  assemble_pressure_poisson_2d(moving, open_moving, {}, kRho, kDt, kDr, predicted_moving, no_gradient, a_moving);
-  assemble_pressure_poisson_2d(rest, open_rest, {}, kRho, kDt, kDr, predicted_rest, no_gradient, a_rest);
+  assemble_pressure_poisson_2d(moving, open_moving, {}, kRho, kDt, kDr, predicted_moving,
+                               no_gradient, a_moving);
+  assemble_pressure_poisson_2d(rest, open_rest, {}, kRho, kDt, kDr, predicted_rest, no_gradient,
+                               a_rest);
   ASSERT_EQ(a_moving.rhs.size(), a_rest.rhs.size());
   double scale = 0.0;
   for (const double b : a_rest.rhs) scale = std::max(scale, std::abs(b));
@@ -231,7 +239,8 @@ TEST(MovingWall2D, TheSceneGivesAWallItsTangentialVelocityAndRefusesANormalOne) 
   const auto s = parse_scene(cavity("", "velocity = [1.0, 0.0]"), "case.toml");
   EXPECT_EQ(s.boundaries[0].wall_velocity, Vec2(0.0, 0.0));
   EXPECT_EQ(s.boundaries[1].wall_velocity, Vec2(1.0, 0.0));
-  EXPECT_NE(s.resolved_toml.find("velocity = ["), std::string::npos) << s.resolved_toml;  // the default recorded
+  EXPECT_NE(s.resolved_toml.find("velocity = ["), std::string::npos)
+      << s.resolved_toml;  // the default recorded
   // a normal component: exit 2 naming the file, the key, the value and the edge
   const std::string normal = error_of(cavity("", "velocity = [1.0, 0.5]"));
   EXPECT_NE(normal.find("case.toml"), std::string::npos) << normal;
@@ -242,10 +251,14 @@ TEST(MovingWall2D, TheSceneGivesAWallItsTangentialVelocityAndRefusesANormalOne) 
   const std::string corner = error_of(cavity("velocity = [0.0, 1.0]", ""));
   EXPECT_NE(corner.find("'boundary.0.velocity'"), std::string::npos) << corner;
   EXPECT_NE(corner.find("normal to edge 1"), std::string::npos) << corner;
-  EXPECT_NE(error_of(cavity("", "velocity = [inf, 0.0]")).find("must be finite"), std::string::npos);
+  EXPECT_NE(error_of(cavity("", "velocity = [inf, 0.0]")).find("must be finite"),
+            std::string::npos);
   // openings prescribe their speed, not a wall velocity
-  const std::string opening = error_of(cavity("", "kind = \"velocity\"\nspeed = 1.0\nvelocity = [1.0, 0.0]"));
-  EXPECT_NE(opening.find("'boundary.1.velocity' is a key of kind = \"wall\" only"), std::string::npos) << opening;
+  const std::string opening =
+      error_of(cavity("", "kind = \"velocity\"\nspeed = 1.0\nvelocity = [1.0, 0.0]"));
+  EXPECT_NE(opening.find("'boundary.1.velocity' is a key of kind = \"wall\" only"),
+            std::string::npos)
+      << opening;
 }
 
 }  // namespace

@@ -249,7 +249,8 @@ BoundaryMesh2D build_boundary_mesh_2d(std::span<const PolylineSpec> input, doubl
       mesh.segment_normal.push_back(Vec2(-e.y(), e.x()) / e.norm());
       mesh.segment_kind.push_back(polylines[i].kind);
       mesh.segment_polyline.push_back(static_cast<int>(i));
-      mesh.segment_wall_velocity.push_back(polylines[i].kind == BoundaryKind::wall ? polylines[i].wall_velocity : Vec2::Zero());
+      mesh.segment_wall_velocity.push_back(
+          polylines[i].kind == BoundaryKind::wall ? polylines[i].wall_velocity : Vec2::Zero());
     }
   }
   mesh.vertex_segments.assign(mesh.n_vertices(), {-1, -1});

@@ -39,9 +39,13 @@ bool is_free(const Particles<2>& p, std::size_t a) { return p.kind[a] == Particl
 }  // namespace
 
 ProjectionStep2D::ProjectionStep2D(UsawDiscretisation2D& disc, const FlowSpec& flow, double dr)
-    : disc_(disc), flow_(flow), dr_(dr), linear_solver_(make_linear_solver(flow.pressure.solver)),
+    : disc_(disc),
+      flow_(flow),
+      dr_(dr),
+      linear_solver_(make_linear_solver(flow.pressure.solver)),
       open_(disc, flow.fluid.rho, flow.fluid.gravity, dr) {
-  for (const Vec2& u : disc_.mesh.segment_wall_velocity) any_moving_wall_ = any_moving_wall_ || u != Vec2::Zero();
+  for (const Vec2& u : disc_.mesh.segment_wall_velocity)
+    any_moving_wall_ = any_moving_wall_ || u != Vec2::Zero();
 }
 
 double ProjectionStep2D::allowed_dt() const {
@@ -188,9 +192,11 @@ void ProjectionStep2D::predict_free_and_vertex_velocities(double dt) {
     if (!is_free(p, a)) {
       // A wall vertex keeps its wall's velocity (zero at rest), its predicted velocity carries the
       // body force; an open vertex carries the velocity its opening imposes (eqs 19, 26).
-      predicted_[a] = open_.is_open_vertex(a)
-                          ? open_.vertex_velocity(a)
-                          : Vec2(disc_.mesh.vertex_wall_velocity[static_cast<std::size_t>(p.vertex_id[a])] + dt * g);
+      predicted_[a] =
+          open_.is_open_vertex(a)
+              ? open_.vertex_velocity(a)
+              : Vec2(disc_.mesh.vertex_wall_velocity[static_cast<std::size_t>(p.vertex_id[a])] +
+                     dt * g);
       continue;
     }
     const Vec2 lap = velocity_laplacian_2d(disc_, p.velocity, a, dr_);  // eqs (12), (20), (21)
@@ -329,7 +335,8 @@ bool ProjectionStep2D::keep_off_the_walls(std::size_t a) {
 
 // Removes from v the part into every wall segment within `within` of particle a (v . n_s >= 0
 // after); true when it removed any.
-bool ProjectionStep2D::remove_part_into_walls(std::size_t a, Vec2& v, double within, bool moving_only) const {
+bool ProjectionStep2D::remove_part_into_walls(std::size_t a, Vec2& v, double within,
+                                              bool moving_only) const {
   const auto& mesh = disc_.mesh;
   bool removed = false;
   for (const int s : disc_.segment_pairs.of(a)) {
@@ -394,10 +401,10 @@ void ProjectionStep2D::advect_and_shift(double dt, EnergyBudget& energy) {
         remove_part_into_walls(a, displacement, dr_);
       }
       // Beside a moving wall |v_a| is about the wall's speed, so the shift is as large as in the
-      // bulk, and its part into the wall (grad C still carries the lattice's mismatch with the wall)
-      // pushed the first row through a cavity's lid (a particle left at t = 3.7 at L/dr = 25); at
-      // a wall at rest |v_a| and the shift vanish there. Within one spacing of a moving wall the
-      // part into it is removed (walls at rest: nothing changes).
+      // bulk, and its part into the wall (grad C still carries the lattice's mismatch with the
+      // wall) pushed the first row through a cavity's lid (a particle left at t = 3.7, 25
+      // particles per side); at a wall at rest |v_a| and the shift vanish there. Within one
+      // spacing of a moving wall the part into it is removed (walls at rest: nothing changes).
       if (any_moving_wall_) remove_part_into_walls(a, displacement, dr_, /*moving_only=*/true);
       shift[a] = displacement;
     }

@@ -5,7 +5,8 @@
 //   2. viscous prediction  v~ = v + dt (L{nu, u} + g), no-slip walls through the vertex values
 //      and the wall shear (du/dn)_as = (u_a - u_s) / dr_as (eqs 20, 21);
 //   3. free surface: particles whose position divergence D{r} falls below a threshold get p = 0;
-//   3b. openings: the pressure conditions of the step (Orlanski, Bernoulli; open_boundaries_2d.hpp);
+//   3b. openings: the pressure conditions of the step (Orlanski, Bernoulli;
+//   open_boundaries_2d.hpp);
 //   4. pressure Poisson equation L{p} = rho/dt D{v~} (eqs 27, 28) with the wall Neumann condition
 //      (dp/dn)_s = rho/dt (v~_s - v_wall) . n_s (eq. 14), solved by Bi-CGSTAB or UMFPACK; the
 //      Laplacian optionally made exact for linear fields (PressureOptions::consistent_laplacian;
@@ -93,7 +94,8 @@ class ProjectionStep2D {
   int keep_off_the_walls(EnergyBudget& energy);  // returns how many particles it held
   bool keep_off_the_walls(std::size_t a);
   // moving_only: only the walls that move (BoundaryMesh2D::segment_wall_velocity not zero)
-  bool remove_part_into_walls(std::size_t a, Vec2& v, double within, bool moving_only = false) const;
+  bool remove_part_into_walls(std::size_t a, Vec2& v, double within,
+                              bool moving_only = false) const;
   void advect_and_shift(double dt, EnergyBudget& energy);
   void exchange_mass_at_openings(double dt, std::int64_t step, EnergyBudget& energy);
   void refresh_neighbours(std::int64_t step);

@@ -448,10 +448,12 @@ PolylineSpec read_boundary(toml::table& t, const std::string& path, const std::s
       if (e.norm() == 0.0) continue;  // the mesh reports a repeated point
       const double normal = std::abs(cross(e, u)) / e.norm();
       if (normal > 1e-9 * u.norm()) {
-        r.fail("velocity", "= " + format_point<2>(u) + " has a component " + format_number(normal) +
-                               " m/s normal to edge " + std::to_string(k) + " from " + format_point<2>(line.points[k]) +
-                               " to " + format_point<2>(line.points[(k + 1) % n]) +
-                               ": a wall may only slide along itself (every edge parallel to its velocity)");
+        r.fail("velocity",
+               "= " + format_point<2>(u) + " has a component " + format_number(normal) +
+                   " m/s normal to edge " + std::to_string(k) + " from " +
+                   format_point<2>(line.points[k]) + " to " +
+                   format_point<2>(line.points[(k + 1) % n]) +
+                   ": a wall may only slide along itself (every edge parallel to its velocity)");
       }
     }
   } else if (r.has("velocity")) {

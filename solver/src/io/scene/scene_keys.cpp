@@ -99,7 +99,8 @@ constexpr SceneKey kKeys[] = {
     {"pressure.amg_setup_reuse", "integer", "10", "[1, 1000000]", "1",
      "solves on one BoomerAMG setup before it is rebuilt (1: every solve)"},
     {"pressure.amg_refresh_ratio", "number", "2.0", ">= 1", "1",
-     "BoomerAMG setup rebuilt when a solve takes this many times the iterations of its first solve"},
+     "BoomerAMG setup rebuilt when a solve takes this many times the iterations of its first "
+     "solve"},
     {"pressure.amg_min_rows", "integer", "30000", "[1, 2000000000]", "1",
      "auto: the smallest PPE solved with BoomerAMG (Jacobi below)"},
     {"pressure.max_iterations", "integer", "5000", "[1, 1000000000]", "1",

@@ -11,6 +11,7 @@
 #include "neighbour_list.hpp"
 #include "ppe_assembly_2d.hpp"
 #include "usaw_operators.hpp"
+#include "viscous_term_2d.hpp"
 
 namespace sluice {
 namespace {
@@ -38,8 +39,14 @@ bool is_free(const Particles<2>& p, std::size_t a) { return p.kind[a] == Particl
 }  // namespace
 
 ProjectionStep2D::ProjectionStep2D(UsawDiscretisation2D& disc, const FlowSpec& flow, double dr)
-    : disc_(disc), flow_(flow), dr_(dr), linear_solver_(make_linear_solver(flow.pressure.solver)),
-      open_(disc, flow.fluid.rho, flow.fluid.gravity, dr) {}
+    : disc_(disc),
+      flow_(flow),
+      dr_(dr),
+      linear_solver_(make_linear_solver(flow.pressure.solver)),
+      open_(disc, flow.fluid.rho, flow.fluid.gravity, dr) {
+  for (const Vec2& u : disc_.mesh.segment_wall_velocity)
+    any_moving_wall_ = any_moving_wall_ || u != Vec2::Zero();
+}
 
 double ProjectionStep2D::allowed_dt() const {
   const auto& p = disc_.particles;
@@ -157,7 +164,8 @@ void ProjectionStep2D::invert_gradient_moments() {
 }
 
 // Stage 2: v~ = v + dt (nu L{u} + g) on free particles (eq. 13, third line, B = nu constant);
-// the wall term uses (du/dn)_as = (u_a - u_s) / dr_as with dr_as = max(r_as . n_s, dr) (eq. 21).
+// the wall term uses (du/dn)_as = (u_a - u_s) / dr_as with dr_as = max(r_as . n_s, dr) (eq. 21),
+// u_s the wall's velocity (viscous_term_2d.hpp).
 // The budget's viscous and body-force work; energy.kinetic follows E_k through the velocity
 // stages (E_k^n on entry here, E_k^{n+1} after the last).
 void ProjectionStep2D::predict_velocity(double dt, EnergyBudget& energy) {
@@ -182,24 +190,16 @@ void ProjectionStep2D::predict_free_and_vertex_velocities(double dt) {
   for (std::ptrdiff_t ia = 0; ia < n; ++ia) {
     const auto a = static_cast<std::size_t>(ia);
     if (!is_free(p, a)) {
-      // A fixed wall vertex has v = 0, its predicted velocity carries the body force; an open vertex
-      // carries the velocity its opening imposes (eqs 19, 26).
-      predicted_[a] = open_.is_open_vertex(a) ? open_.vertex_velocity(a) : Vec2(dt * g);
+      // A wall vertex keeps its wall's velocity (zero at rest), its predicted velocity carries the
+      // body force; an open vertex carries the velocity its opening imposes (eqs 19, 26).
+      predicted_[a] =
+          open_.is_open_vertex(a)
+              ? open_.vertex_velocity(a)
+              : Vec2(disc_.mesh.vertex_wall_velocity[static_cast<std::size_t>(p.vertex_id[a])] +
+                     dt * g);
       continue;
     }
-    const auto wall_shear = [&](std::size_t, int s) {
-      const BoundaryKind kind = disc_.mesh.segment_kind[s];
-      if (kind == BoundaryKind::pressure) return Vec2(Vec2::Zero());  // (du/dn)_s = 0, eq. (25)
-      const double normal_distance = disc_.r_a_to_segment_start(a, s).dot(disc_.mesh.segment_normal[s]);
-      Vec2 u_s = Vec2::Zero();
-      if (kind == BoundaryKind::velocity) {
-        const auto [v0, v1] = disc_.mesh.segment_vertices[s];
-        u_s = 0.5 * (p.velocity[disc_.particle_of_vertex[v0]] + p.velocity[disc_.particle_of_vertex[v1]]);
-      }
-      return Vec2((p.velocity[a] - u_s) / std::max(normal_distance, dr_));
-    };
-    const Vec2 lap = (laplacian_pairs<2, Vec2>(view, {}, p.velocity, a) +
-                      laplacian_boundary_with<2, Vec2>(view, wall_shear, a)) / p.gamma[a];
+    const Vec2 lap = velocity_laplacian_2d(disc_, p.velocity, a, dr_);  // eqs (12), (20), (21)
     viscous_increment_[a] = dt * nu * lap;
     predicted_[a] = p.velocity[a] + viscous_increment_[a] + dt * g;
   }
@@ -335,11 +335,13 @@ bool ProjectionStep2D::keep_off_the_walls(std::size_t a) {
 
 // Removes from v the part into every wall segment within `within` of particle a (v . n_s >= 0
 // after); true when it removed any.
-bool ProjectionStep2D::remove_part_into_walls(std::size_t a, Vec2& v, double within) const {
+bool ProjectionStep2D::remove_part_into_walls(std::size_t a, Vec2& v, double within,
+                                              bool moving_only) const {
   const auto& mesh = disc_.mesh;
   bool removed = false;
   for (const int s : disc_.segment_pairs.of(a)) {
     if (mesh.segment_kind[s] != BoundaryKind::wall) continue;
+    if (moving_only && mesh.segment_wall_velocity[s] == Vec2::Zero()) continue;
     const Vec2 image = mesh.segment_start(s) + disc_.r_a_to_segment_start(a, s);
     if (distance_to_segment(image, mesh.segment_start(s), mesh.segment_end(s)) >= within) continue;
     const Vec2& n = mesh.segment_normal[s];
@@ -398,6 +400,12 @@ void ProjectionStep2D::advect_and_shift(double dt, EnergyBudget& energy) {
         // a wall the part into the wall is removed.
         remove_part_into_walls(a, displacement, dr_);
       }
+      // Beside a moving wall |v_a| is about the wall's speed, so the shift is as large as in the
+      // bulk, and its part into the wall (grad C still carries the lattice's mismatch with the
+      // wall) pushed the first row through a cavity's lid (a particle left at t = 3.7, 25
+      // particles per side); at a wall at rest |v_a| and the shift vanish there. Within one
+      // spacing of a moving wall the part into it is removed (walls at rest: nothing changes).
+      if (any_moving_wall_) remove_part_into_walls(a, displacement, dr_, /*moving_only=*/true);
       shift[a] = displacement;
     }
   }

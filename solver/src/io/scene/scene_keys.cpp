@@ -46,6 +46,8 @@ constexpr SceneKey kKeys[] = {
      "pressure opening, condition = hydrostatic: free-surface elevation along -g"},
     {"boundary[].celerity", "number", "required", "> 0", "m/s",
      "pressure opening, condition = radiative: celerity C of eq. (23)"},
+    {"boundary[].velocity", "point", "[0.0, 0.0]", "finite; along every edge", "m/s",
+     "wall: the velocity of a wall sliding along itself (a lid, a plate), in the no-slip terms"},
     {"boundary[].refine", "boolean", "true", "", "",
      "split segments to about dr; false: segments must be at most 1.5 dr"},
     {"boundary[].shape", "string", "\"polyline\"", "polyline, box", "", "how the points are given"},
@@ -97,7 +99,8 @@ constexpr SceneKey kKeys[] = {
     {"pressure.amg_setup_reuse", "integer", "10", "[1, 1000000]", "1",
      "solves on one BoomerAMG setup before it is rebuilt (1: every solve)"},
     {"pressure.amg_refresh_ratio", "number", "2.0", ">= 1", "1",
-     "BoomerAMG setup rebuilt when a solve takes this many times the iterations of its first solve"},
+     "BoomerAMG setup rebuilt when a solve takes this many times the iterations of its first "
+     "solve"},
     {"pressure.amg_min_rows", "integer", "30000", "[1, 2000000000]", "1",
      "auto: the smallest PPE solved with BoomerAMG (Jacobi below)"},
     {"pressure.max_iterations", "integer", "5000", "[1, 1000000000]", "1",

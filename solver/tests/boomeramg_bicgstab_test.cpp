@@ -48,7 +48,7 @@ double relative_difference(const std::vector<double>& x, const std::vector<doubl
 // prediction that is not at rest (a swirl on top of dt g), so the pressure is not hydrostatic.
 PressurePoissonSystem swirling_box_ppe(double dr) {
   const std::vector<PolylineSpec> walls = {
-      {"walls", {{0, 0}, {1, 0}, {1, 1}, {0, 1}}, true, BoundaryKind::wall, true, {}}};
+      {"walls", {{0, 0}, {1, 0}, {1, 1}, {0, 1}}, true, BoundaryKind::wall, true, {}, {}}};
   const double level = 0.6;
   const std::vector<FluidRegionSpec> water = {{"water", {{0, 0}, {1, 0}, {1, level}, {0, level}}}};
   auto mesh = build_boundary_mesh_2d(walls, dr, "t");

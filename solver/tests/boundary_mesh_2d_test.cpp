@@ -13,7 +13,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 PolylineSpec line(std::string name, std::vector<Vec2> pts, bool closed, bool refine = true) {
-  return {std::move(name), std::move(pts), closed, BoundaryKind::wall, refine, {}};
+  return {std::move(name), std::move(pts), closed, BoundaryKind::wall, refine, {}, {}};
 }
 
 std::string error_of(const std::vector<PolylineSpec>& lines, double dr) {

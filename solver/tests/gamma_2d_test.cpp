@@ -16,7 +16,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 BoundaryMesh2D mesh_of(const std::vector<Vec2>& loop, double dr) {
-  std::vector<PolylineSpec> lines = {{"loop", loop, true, BoundaryKind::wall, true, {}}};
+  std::vector<PolylineSpec> lines = {{"loop", loop, true, BoundaryKind::wall, true, {}, {}}};
   return build_boundary_mesh_2d(lines, dr, "test");
 }
 

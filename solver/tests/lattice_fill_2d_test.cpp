@@ -12,7 +12,7 @@ namespace {
 BoundaryMesh2D box_mesh(double dr, bool reversed = false) {
   std::vector<Vec2> pts = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
   if (reversed) std::reverse(pts.begin(), pts.end());
-  return build_boundary_mesh_2d(std::vector<PolylineSpec>{{"walls", pts, true, BoundaryKind::wall, true, {}}}, dr, "s.toml");
+  return build_boundary_mesh_2d(std::vector<PolylineSpec>{{"walls", pts, true, BoundaryKind::wall, true, {}, {}}}, dr, "s.toml");
 }
 
 const std::vector<FluidRegionSpec> kUnitBox = {{"water", {{0, 0}, {1, 0}, {1, 1}, {0, 1}}}};
@@ -25,7 +25,7 @@ TEST(LatticeFill2D, FillsTheInteriorOfABox) {
 TEST(LatticeFill2D, ClipsARegionLargerThanTheWallsAndKeepsHalfDrFromInclinedWalls) {
   const double dr = 0.05;
   const std::vector<Vec2> tri = {{0, 0}, {1, 0}, {0, 0.7}};
-  const auto mesh = build_boundary_mesh_2d(std::vector<PolylineSpec>{{"t", tri, true, BoundaryKind::wall, true, {}}}, dr, "s");
+  const auto mesh = build_boundary_mesh_2d(std::vector<PolylineSpec>{{"t", tri, true, BoundaryKind::wall, true, {}, {}}}, dr, "s");
   const std::vector<FluidRegionSpec> big = {{"w", {{-1, -1}, {2, -1}, {2, 2}, {-1, 2}}}};
   const auto pts = fill_fluid_2d(big, mesh, dr, {}, "s");
   ASSERT_FALSE(pts.empty());

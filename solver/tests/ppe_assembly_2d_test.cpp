@@ -22,7 +22,7 @@ const Vec2 kGravity(0.0, -9.81);
 // The unit box of walls, filled with water up to y = level.
 UsawDiscretisation2D box(double dr, double level) {
   const std::vector<PolylineSpec> walls = {
-      {"walls", {{0, 0}, {1, 0}, {1, 1}, {0, 1}}, true, BoundaryKind::wall, true, {}}};
+      {"walls", {{0, 0}, {1, 0}, {1, 1}, {0, 1}}, true, BoundaryKind::wall, true, {}, {}}};
   const std::vector<FluidRegionSpec> water = {{"water", {{0, 0}, {1, 0}, {1, level}, {0, level}}}};
   auto mesh = build_boundary_mesh_2d(walls, dr, "t");
   const auto fluid = fill_fluid_2d(water, mesh, dr, LatticeOptions{}, "t");

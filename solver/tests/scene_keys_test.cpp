@@ -166,8 +166,29 @@ name = "top"
 points = [[1.0, 1.0], [0.0, 1.0]]
 )";
 
+// Temperature: a Dirichlet wall, a wall of imposed flux and an inlet's temperature.
+const std::string kThermal = R"(
+[periodic]
+x = [0.0, 1.0]
+[[boundary]]
+name = "bottom"
+temperature = 1.0
+points = [[0.0, 0.0], [1.0, 0.0]]
+[[boundary]]
+name = "top"
+heat_flux = 0.5
+points = [[1.0, 1.0], [0.0, 1.0]]
+[temperature]
+diffusivity = 1e-3
+initial = 0.5
+reference = 0.5
+expansion = 2e-4
+mean_gradient = [0.1, 0.0]
+)";
+
 std::vector<std::string> scenes_setting_every_key() {
   return {
+      kCommon + kThermal + kFlowTables,
       kCommon + kTank + kFlowTables,
       open_scene("condition = \"constant\"\npressure = 0.0",
                  "profile = \"uniform\"\nspeed = [[0.0, 0.0], [1.0, 1.0]]"),

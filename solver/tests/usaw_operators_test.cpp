@@ -15,7 +15,7 @@ namespace {
 
 // The unit box of walls, filled with water up to y = level (a free surface below 1).
 UsawDiscretisation2D square(double dr, double h_over_dr, double perturbation = 0.0, double level = 1.0) {
-  const std::vector<PolylineSpec> walls = {{"walls", {{0, 0}, {1, 0}, {1, 1}, {0, 1}}, true, BoundaryKind::wall, true, {}}};
+  const std::vector<PolylineSpec> walls = {{"walls", {{0, 0}, {1, 0}, {1, 1}, {0, 1}}, true, BoundaryKind::wall, true, {}, {}}};
   const std::vector<FluidRegionSpec> water = {{"water", {{0, 0}, {1, 0}, {1, level}, {0, level}}}};
   auto mesh = build_boundary_mesh_2d(walls, dr, "t");
   LatticeOptions options;

@@ -104,6 +104,11 @@ FieldSet snapshot_fields(const Particles<2>& p, const std::vector<std::string>& 
       f.units[name] = "1";
     }
   }
+  if (p.has_temperature) {
+    // always where the scene has temperature (vertex particles: their imposed or no-exchange value)
+    f.add_scalar_field("temperature", p.temperature);
+    f.units["temperature"] = "K";
+  }
   return f;
 }
 
@@ -142,9 +147,9 @@ struct CsvColumn {
   const char* unit;        // SI; "1" for counts and ratios; energies are per unit depth in 2-D
 };
 
-std::vector<CsvColumn> diagnostics_row(const DiagnosticsState& s, const StepReport& r) {
+std::vector<CsvColumn> diagnostics_row(const DiagnosticsState& s, const StepReport& r, bool temperature) {
   const auto& e = r.energy;
-  return {{"step", static_cast<double>(s.step), 0, "1"},
+  std::vector<CsvColumn> row = {{"step", static_cast<double>(s.step), 0, "1"},
           {"time", s.time, 17, "s"},
           {"dt", r.dt, 17, "s"},
           {"kinetic_energy", e.kinetic, 17, "J/m"},
@@ -173,6 +178,18 @@ std::vector<CsvColumn> diagnostics_row(const DiagnosticsState& s, const StepRepo
           {"potential_advection", e.potential_advection, 17, "J/m"},
           {"potential_shifting", e.potential_shifting, 17, "J/m"},
           {"energy_openings", e.openings, 17, "J/m"}};
+  if (temperature) {
+    // the heat balance of the step (temperature_2d.hpp): heat_content after it and the rates that
+    // changed it, heat_content^n+1 - heat_content^n = dt (heat_rate_walls + heat_rate_source) at
+    // the step's positions; per unit depth and over rho c_p (times rho c_p: J/m and W/m)
+    const auto& h = r.heat;
+    row.push_back({"heat_content", h.content, 17, "K m^2"});
+    row.push_back({"heat_rate_walls", h.wall_rate, 17, "K m^2/s"});
+    row.push_back({"heat_rate_source", h.source_rate, 17, "K m^2/s"});
+    row.push_back({"temperature_min", h.t_min, 17, "K"});
+    row.push_back({"temperature_max", h.t_max, 17, "K"});
+  }
+  return row;
 }
 
 std::string csv_header(const std::vector<CsvColumn>& row) {
@@ -239,6 +256,7 @@ FieldSet checkpoint_state(const Particles<2>& p, const Clock& clock) {
   f.add_integer_field("vertex_id",
                       std::vector<std::int32_t>(p.vertex_id.begin(), p.vertex_id.end()));
   f.add_integer_field("id", p.id);
+  if (p.has_temperature) f.add_scalar_field("temperature", p.temperature);
   f.counters["next_id"] = p.next_id;
   f.scalars["time"] = clock.time;
   f.scalars["next_output"] = clock.next_output;
@@ -257,6 +275,7 @@ void restore_state(Particles<2>& p, Clock& clock, const FieldSet& f, const std::
   for (const char* name : {"position", "velocity", "pressure", "volume"}) need(name, false);
   for (const char* name : {"kind", "vertex_id", "free_surface", "id"}) need(name, true);
   p = Particles<2>{};
+  p.has_temperature = f.real.count("temperature") != 0;  // restart_check_2d matched it to the scene
   for (std::size_t a = 0; a < n; ++a) {
     const auto kind = static_cast<ParticleKind>(f.integer.at("kind")[a]);
     p.push_back(Vec2(f.real.at("position")[2 * a], f.real.at("position")[2 * a + 1]), f.real.at("volume")[a],
@@ -265,6 +284,7 @@ void restore_state(Particles<2>& p, Clock& clock, const FieldSet& f, const std::
     p.pressure[a] = f.real.at("pressure")[a];
     p.free_surface[a] = static_cast<std::uint8_t>(f.integer.at("free_surface")[a]);
     p.id[a] = f.integer.at("id")[a];
+    if (p.has_temperature) p.temperature[a] = f.real.at("temperature")[a];
   }
   p.next_id = f.counters.at("next_id");
   clock.time = f.scalars.at("time");
@@ -352,8 +372,11 @@ int run_flow_2d(const Scene& scene, const FlowRunOptions& options) {
                                                                   : flow.time.end_time;
   }
 
-  ProjectionStep2D stepper(disc, flow, dr);
+  std::vector<ThermalBoundarySpec> thermal;
+  for (const auto& line : scene.boundaries) thermal.push_back(line.thermal);
+  ProjectionStep2D stepper(disc, flow, dr, thermal);
   if (!options.restart) stepper.empty_dry_open_vertices();
+  if (!options.restart && stepper.temperature()) stepper.temperature()->initialise();
   if (restored) {
     // a checkpoint from before the lagged-gradient rule has no previous dt: then take none (0)
     const auto found = restored->scalars.find("previous_dt");
@@ -385,9 +408,9 @@ int run_flow_2d(const Scene& scene, const FlowRunOptions& options) {
   std::FILE* diag = std::fopen((out / "diagnostics.csv").c_str(), options.restart ? "a" : "w");
   if (!diag) throw std::runtime_error("cannot write " + (out / "diagnostics.csv").string());
   if (!options.restart) {
-    std::fprintf(diag, "%s\n", csv_header(diagnostics_row({}, StepReport{})).c_str());
+    std::fprintf(diag, "%s\n", csv_header(diagnostics_row({}, StepReport{}, flow.temperature.has_value())).c_str());
     std::ofstream(out / "diagnostics_units.json")
-        << csv_units_json(diagnostics_row({}, StepReport{}));
+        << csv_units_json(diagnostics_row({}, StepReport{}, flow.temperature.has_value()));
     snapshots.write(snapshot_fields(p, flow.output.fields, disc.mesh), clock.time, clock.step);
     probes.write(disc, clock.time);
     clock.next_output = flow.output.interval;
@@ -523,7 +546,7 @@ int run_flow_2d(const Scene& scene, const FlowRunOptions& options) {
       measure_particles(p, flow.bounds, flow.fluid.gravity, now);
       now.step_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       stray_total += std::max<std::int64_t>(now.n_faster_than_bound, 0) + std::max<std::int64_t>(now.n_above_bound, 0);
-      std::fprintf(diag, "%s\n", csv_values(diagnostics_row(now, report)).c_str());
+      std::fprintf(diag, "%s\n", csv_values(diagnostics_row(now, report, flow.temperature.has_value())).c_str());
       if (ledger_file) {
         const double mass = openings.fluid_mass();
         double net = 0.0;

@@ -74,6 +74,13 @@ void check_restart_state_2d(const FieldSet& f, const Scene& scene, const Boundar
   const auto& vertex_id = integer("vertex_id");
   const auto& free_surface = integer("free_surface");
   const auto& id = integer("id");
+  // Temperature: present exactly when the scene switches it on (the fingerprint of [temperature]
+  // says the same for a checkpoint of this solver; this names the field).
+  const bool with_temperature = scene.flow && scene.flow->temperature;
+  if (!with_temperature && f.real.count("temperature")) {
+    fail("field 'temperature', but the scene has no [temperature]");
+  }
+  const std::vector<double>* temperature = with_temperature ? &real("temperature", 1) : nullptr;
   const auto next_id = f.counters.find("next_id");
   if (next_id == f.counters.end()) fail("no counter 'next_id'");
   // ids are unique and below next_id (particles.hpp): a duplicate would merge two pathlines
@@ -105,6 +112,8 @@ void check_restart_state_2d(const FieldSet& f, const Scene& scene, const Boundar
     }
     if (!std::isfinite(pressure[a]))
       fail(particle + ": pressure " + format_number(pressure[a]) + " is not finite");
+    if (temperature && !std::isfinite((*temperature)[a]))
+      fail(particle + ": temperature " + format_number((*temperature)[a]) + " is not finite");
     if (free_surface[a] != 0 && free_surface[a] != 1) {
       fail(particle + ": free_surface = " + std::to_string(free_surface[a]) +
            " is neither 0 nor 1");

@@ -31,6 +31,10 @@ struct Particles {
   std::vector<double> pressure;
   std::vector<std::uint8_t> free_surface;  // 1 where the position divergence marks the surface
   std::vector<std::int32_t> id;            // persistent, unique over the run (see above)
+  // Optional fields: empty unless switched on (a scene without temperature carries no T).
+  bool has_temperature = false;
+  std::vector<double> temperature;  // K
+
   std::int64_t next_id = 0;                // the id of the next particle created
 
   std::size_t size() const { return position.size(); }
@@ -44,6 +48,7 @@ struct Particles {
     velocity.push_back(Vec<Dim>::Zero());
     pressure.push_back(0.0);
     free_surface.push_back(0);
+    if (has_temperature) temperature.push_back(0.0);
     // int32 ids, as the output files store them: 2^31 - 1 creations per run
     if (next_id > std::numeric_limits<std::int32_t>::max()) {
       throw std::overflow_error("particle ids exhausted: 2^31 - 1 particles created in one run");
@@ -57,6 +62,7 @@ struct Particles {
     const std::size_t n = order.size();
     position.resize(n), volume.resize(n), gamma.resize(n), kind.resize(n), vertex_id.resize(n);
     velocity.resize(n), pressure.resize(n), free_surface.resize(n), id.resize(n);
+    if (has_temperature) temperature.resize(n);
   }
 
   // new[i] = old[order[i]]
@@ -74,6 +80,13 @@ struct Particles {
     permute(pressure);
     permute(free_surface);
     permute(id);
+    if (has_temperature) permute(temperature);
+  }
+
+  // Switches the temperature field on, every particle at t0.
+  void enable_temperature(double t0) {
+    has_temperature = true;
+    temperature.assign(size(), t0);
   }
 };
 

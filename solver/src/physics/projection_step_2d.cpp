@@ -37,9 +37,12 @@ bool is_free(const Particles<2>& p, std::size_t a) { return p.kind[a] == Particl
 
 }  // namespace
 
-ProjectionStep2D::ProjectionStep2D(UsawDiscretisation2D& disc, const FlowSpec& flow, double dr)
+ProjectionStep2D::ProjectionStep2D(UsawDiscretisation2D& disc, const FlowSpec& flow, double dr,
+                                   std::vector<ThermalBoundarySpec> thermal)
     : disc_(disc), flow_(flow), dr_(dr), linear_solver_(make_linear_solver(flow.pressure.solver)),
-      open_(disc, flow.fluid.rho, flow.fluid.gravity, dr) {}
+      open_(disc, flow.fluid.rho, flow.fluid.gravity, dr) {
+  if (flow.temperature) temperature_.emplace(disc, *flow.temperature, std::move(thermal), dr);
+}
 
 double ProjectionStep2D::allowed_dt() const {
   const auto& p = disc_.particles;
@@ -47,7 +50,9 @@ double ProjectionStep2D::allowed_dt() const {
   double u_max = 0.0;
   for (std::size_t a = 0; a < p.size(); ++a) u_max = std::max(u_max, p.velocity[a].norm());
   const auto& t = flow_.time;
-  double dt = std::min(t.dt_max, t.viscous * h * h / flow_.fluid.nu);
+  // the explicit diffusion of momentum and, with temperature, of heat
+  const double diffusivity = temperature_ ? std::max(flow_.fluid.nu, flow_.temperature->diffusivity) : flow_.fluid.nu;
+  double dt = std::min(t.dt_max, t.viscous * h * h / diffusivity);
   if (u_max > 0.0) dt = std::min(dt, t.cfl * h / u_max);
   const double g = flow_.fluid.gravity.norm();
   if (g > 0.0) dt = std::min(dt, t.force * std::sqrt(h / g));
@@ -184,7 +189,11 @@ void ProjectionStep2D::predict_free_and_vertex_velocities(double dt) {
     if (!is_free(p, a)) {
       // A fixed wall vertex has v = 0, its predicted velocity carries the body force; an open vertex
       // carries the velocity its opening imposes (eqs 19, 26).
-      predicted_[a] = open_.is_open_vertex(a) ? open_.vertex_velocity(a) : Vec2(dt * g);
+      if (open_.is_open_vertex(a)) {
+        predicted_[a] = open_.vertex_velocity(a);
+      } else {
+        predicted_[a] = temperature_ ? Vec2(dt * temperature_->buoyancy_factor(a) * g) : Vec2(dt * g);
+      }
       continue;
     }
     const auto wall_shear = [&](std::size_t, int s) {
@@ -201,7 +210,12 @@ void ProjectionStep2D::predict_free_and_vertex_velocities(double dt) {
     const Vec2 lap = (laplacian_pairs<2, Vec2>(view, {}, p.velocity, a) +
                       laplacian_boundary_with<2, Vec2>(view, wall_shear, a)) / p.gamma[a];
     viscous_increment_[a] = dt * nu * lap;
-    predicted_[a] = p.velocity[a] + viscous_increment_[a] + dt * g;
+    if (temperature_) {
+      // Boussinesq (eq. 1, fourth line): g (1 - beta (T_a^n - T_0))
+      predicted_[a] = p.velocity[a] + viscous_increment_[a] + dt * temperature_->buoyancy_factor(a) * g;
+    } else {
+      predicted_[a] = p.velocity[a] + viscous_increment_[a] + dt * g;
+    }
   }
   if (open_.any() && flow_.pressure.inflow_neumann) {
     // A velocity-opening vertex carries the fluid's predicted velocity, as a wall vertex carries
@@ -419,6 +433,10 @@ void ProjectionStep2D::check_finite(std::int64_t step) const {
                        " in the particle at " + format_point<2>(p.position[a]) +
                        " (velocity " + format_point<2>(p.velocity[a]) + ", pressure " + format_number(p.pressure[a]) + ")");
     }
+    if (p.has_temperature && !std::isfinite(p.temperature[a])) {
+      throw RunFailure("non-finite temperature at step " + std::to_string(step) + " in the particle at " +
+                       format_point<2>(p.position[a]) + " (is dt within viscous h^2 / kappa?)");
+    }
   }
 }
 
@@ -481,7 +499,9 @@ StepReport ProjectionStep2D::advance(double dt, std::int64_t step, double time) 
   Stopwatch clock;
   mark_dry_vertices();                                      // stage 1b
   invert_gradient_moments();                                // M_a^-1 for this step's positions
+  if (temperature_) temperature_->set_vertex_temperatures();  // T_v^n for the buoyancy
   predict_velocity(dt, energy);                             // stage 2, eqs (13), (20), (21)
+  if (temperature_) report.heat = temperature_->advance(dt);  // stage 2b, eq. (13) sixth line
   report.n_free_surface = detect_free_surface();            // stage 3
   if (open_.any()) open_.update_pressure_conditions(dt);    // stage 3b, eqs (23)-(26)
   report.seconds.operators += clock.lap();

@@ -3,7 +3,9 @@
 //   1. time step from the rule of Violeau & Leroy 2015 (advective, viscous, body force);
 //   1b. dry vertex particles (above a free surface) leave the sums for the step;
 //   2. viscous prediction  v~ = v + dt (L{nu, u} + g), no-slip walls through the vertex values
-//      and the wall shear (du/dn)_as = (u_a - u_s) / dr_as (eqs 20, 21);
+//      and the wall shear (du/dn)_as = (u_a - u_s) / dr_as (eqs 20, 21); with temperature the
+//      body force is Boussinesq's g (1 - beta (T^n - T_0)) (eq. 13, third line);
+//   2b. temperature T^{n+1} = T^n + dt kappa L{T^n} (eq. 13, sixth line; temperature_2d.hpp);
 //   3. free surface: particles whose position divergence D{r} falls below a threshold get p = 0;
 //   3b. openings: the pressure conditions of the step (Orlanski, Bernoulli; open_boundaries_2d.hpp);
 //   4. pressure Poisson equation L{p} = rho/dt D{v~} (eqs 27, 28) with the wall Neumann condition
@@ -22,6 +24,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -31,6 +34,7 @@
 #include "open_boundaries_2d.hpp"
 #include "ppe_assembly_2d.hpp"
 #include "run_failure.hpp"
+#include "temperature_2d.hpp"
 #include "usaw_discretisation_2d.hpp"
 
 namespace sluice {
@@ -50,11 +54,18 @@ struct StepReport {
   bool ppe_resolved = false;  // the PPE was solved twice: dt changed (see advance)
   EnergyBudget energy;
   StageSeconds seconds;
+  HeatReport heat;  // scenes with temperature
 };
 
 class ProjectionStep2D {
  public:
-  ProjectionStep2D(UsawDiscretisation2D& disc, const FlowSpec& flow, double dr);
+  // thermal: the temperature conditions per polyline of disc.mesh (scenes with temperature).
+  ProjectionStep2D(UsawDiscretisation2D& disc, const FlowSpec& flow, double dr,
+                   std::vector<ThermalBoundarySpec> thermal = {});
+
+  // Temperature, where the scene switches it on (else none: no T array, no cost).
+  const std::optional<Temperature2D>& temperature() const { return temperature_; }
+  std::optional<Temperature2D>& temperature() { return temperature_; }
 
   // The time step the rule allows now.
   double allowed_dt() const;
@@ -102,6 +113,7 @@ class ProjectionStep2D {
   double previous_dt_ = 0.0;  // 0: no step yet
   std::unique_ptr<LinearSolver> linear_solver_;
   OpenBoundaries2D open_;
+  std::optional<Temperature2D> temperature_;
   std::vector<Vec2> predicted_;           // v~ on every particle
   std::vector<Vec2> viscous_increment_;  // dt nu L{u} of the prediction, for the energy budget
   std::vector<double> pressure_solution_;

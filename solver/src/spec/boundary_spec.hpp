@@ -2,6 +2,7 @@
 // prescribes. The boundary mesh (geometry/boundary_mesh_2d.hpp) is built from these.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,15 @@ struct OpeningSpec {
   }
 };
 
+// The temperature condition of a boundary (scenes with [temperature]; temperature_2d.hpp):
+// a wall with `temperature` is Dirichlet, one with `heat_flux` Neumann, one with neither adiabatic
+// (zero flux); a velocity opening imposes `temperature` on what enters (default: the initial
+// temperature); a pressure opening has zero gradient.
+struct ThermalBoundarySpec {
+  std::optional<double> temperature;  // K
+  std::optional<double> heat_flux;    // K m/s: the heat flux into the fluid over rho c_p
+};
+
 struct PolylineSpec {
   std::string name;
   std::vector<Vec2> points;
@@ -55,6 +65,7 @@ struct PolylineSpec {
   BoundaryKind kind = BoundaryKind::wall;
   bool refine = true;   // split each edge into round(L / dr) segments; else edges are segments
   OpeningSpec opening;  // for kind velocity or pressure
+  ThermalBoundarySpec thermal;
 };
 
 }  // namespace sluice

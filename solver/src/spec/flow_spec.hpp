@@ -103,8 +103,20 @@ struct PhysicalBounds {
   std::optional<double> elevation;  // m, along -g from the origin
 };
 
+// Temperature (the [temperature] table; its presence switches it on): dT/dt = kappa lap T - G . u
+// (eq. 1, last line, with the mean gradient G of a periodic problem: T - G . x is what the
+// particles carry) and the Boussinesq body force g (1 - beta (T - T_ref)) of eq. (1), fourth line.
+struct TemperatureSpec {
+  double diffusivity = 0.0;  // kappa, m^2/s
+  double initial = 0.0;      // K, on every free particle at t = 0
+  double reference = 0.0;    // T_0 of eq. (1), K
+  double expansion = 0.0;    // beta, 1/K
+  Vec2 mean_gradient = Vec2::Zero();  // G, K/m
+};
+
 struct FlowSpec {
   FluidProperties fluid;
+  std::optional<TemperatureSpec> temperature;  // none: no T array, no cost
   PhysicalBounds bounds;
   TimeStepping time;
   PressureOptions pressure;

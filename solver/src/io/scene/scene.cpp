@@ -423,6 +423,20 @@ PolylineSpec read_boundary(toml::table& t, const std::string& path, const std::s
   } else {
     r.fail("kind", "= \"" + kind + "\" is not a boundary kind (known: wall, velocity, pressure)");
   }
+  // Temperature conditions (ThermalBoundarySpec); scene_from_table checks that [temperature] is on.
+  if (r.has("temperature")) {
+    if (line.kind == BoundaryKind::pressure) {
+      r.fail("temperature", "is not a key of a pressure opening (its temperature has zero gradient)");
+    }
+    line.thermal.temperature = r.finite("temperature");
+  }
+  if (r.has("heat_flux")) {
+    if (line.kind != BoundaryKind::wall) r.fail("heat_flux", "is a key of a wall only");
+    if (line.thermal.temperature) {
+      r.fail("heat_flux", "and 'temperature' are both given: a wall has one temperature condition");
+    }
+    line.thermal.heat_flux = r.finite("heat_flux");
+  }
   line.refine = r.boolean("refine", true);
   const std::string shape = r.string("shape", "polyline");
   if (shape == "box") {
@@ -524,6 +538,19 @@ FlowSpec read_flow(toml::table& root, TableReader& top, const std::string& file)
     flow.fluid.nu = r.positive("nu");
     flow.fluid.gravity = r.point("gravity", Vec2(0.0, -9.81));
     r.finish();
+  }
+  if (toml::table* t = top.subtable("temperature")) {
+    // TemperatureSpec: its presence switches temperature on
+    TableReader r(*t, "temperature", file);
+    TemperatureSpec temperature;
+    temperature.diffusivity = r.positive("diffusivity");
+    temperature.initial = r.finite("initial", 0.0);
+    temperature.reference = r.finite("reference", temperature.initial);
+    temperature.expansion = r.finite("expansion", 0.0);
+    temperature.mean_gradient = r.point("mean_gradient", Vec2::Zero());
+    if (!temperature.mean_gradient.allFinite()) r.fail("mean_gradient", "must be finite");
+    r.finish();
+    flow.temperature = temperature;
   }
   {
     TableReader r(*top.subtable("time"), "time", file);
@@ -869,6 +896,14 @@ Scene scene_from_table(toml::table& root, const std::string& file) {
   }
   if (toml::table* check = r.subtable("operator_check")) scene.operator_check = read_operator_check(*check, file);
   if (r.has("time")) scene.flow = read_flow(root, r, file);
+  for (std::size_t i = 0; i < scene.boundaries.size(); ++i) {
+    const auto& thermal = scene.boundaries[i].thermal;
+    if ((thermal.temperature || thermal.heat_flux) && !(scene.flow && scene.flow->temperature)) {
+      throw InputError(file + ": key 'boundary." + std::to_string(i) + "." +
+                       (thermal.temperature ? "temperature" : "heat_flux") +
+                       "' needs a [temperature] table (temperature is off in this scene)");
+    }
+  }
   r.finish();
   check_scale(scene, file);
   std::ostringstream out;

@@ -53,6 +53,8 @@ def evaluate(case, ctx) -> CaseResult:
     scale = q * width / kappa
     theta_poly = P([0.0, -scale / width, 0.0, scale / width**3, -scale / (2.0 * width**4)])  # theta_exact in y
     theta_b_exact = bulk(theta_poly, u_exact, width)
+    if abs(theta_b_exact + 13.0 / 35.0 * scale) > 1e-12 * scale:  # the closed form of README.md
+        raise ValueError(f"theta_b = {theta_b_exact} is not -(13/35) q W / kappa = {-13.0 / 35.0 * scale}")
     errors, nusselt = [], []
     fig, (ax_profile, ax_error) = plt.subplots(1, 2, figsize=(10, 4))
     for d, r in zip(dr, runs):

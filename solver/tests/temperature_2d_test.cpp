@@ -19,6 +19,7 @@
 #include "input_error.hpp"
 #include "lattice_fill_2d.hpp"
 #include "scene.hpp"
+#include "test_scenes.hpp"
 #include "usaw_operators.hpp"
 
 namespace sluice {
@@ -251,6 +252,32 @@ TEST(Temperature2D, HeatedChannelWarmsByItsWallFlux) {
     EXPECT_NEAR(cells[column("heat_rate_walls")], 0.2 * 0.5, 1e-12);  // q times the period
   }
   EXPECT_NEAR(last - first, heat_in, 0.01 * heat_in);
+}
+
+// The open channel of test_scenes.hpp at T = 0 with an inlet at T = 1 (kappa small): what the
+// inlet releases carries its temperature, nothing leaves the range [0, 1], and the fluid warms.
+TEST(Temperature2D, InletReleasesParticlesAtItsTemperature) {
+  std::string scene = kOpenChannel;
+  const std::string inlet = "profile = \"parabolic\"", outlet = "kind = \"pressure\"";
+  scene.replace(scene.find(inlet), inlet.size(), inlet + "\ntemperature = 1.0");
+  scene += "[temperature]\ndiffusivity = 1e-4\ninitial = 0.0\n";
+  const auto dir = fresh_dir("inlet_temperature");
+  ASSERT_EQ(run_flow_2d(parse_scene(scene, "inlet.toml"), {dir}), 0);
+  const auto c = read_checkpoint(dir / "checkpoint.h5");
+  const auto& t = c.real.at("temperature");
+  const auto& kind = c.integer.at("kind");
+  for (std::size_t a = 0; a < t.size(); ++a) {
+    EXPECT_GE(t[a], -1e-12);  // positive weights (negative opening volumes clipped): T stays in [0, 1]
+    EXPECT_LE(t[a], 1.0 + 1e-12);
+  }
+  int hot = 0;
+  for (std::size_t a = 0; a < t.size(); ++a) {
+    if (kind[a] == 0 && t[a] > 0.9) ++hot;
+  }
+  EXPECT_GT(hot, 5);  // the released particles, still near T = 1
+  std::string both = scene;
+  both.replace(both.find(outlet), outlet.size(), outlet + "\ntemperature = 0.5");
+  EXPECT_THROW(parse_scene(both, "inlet.toml"), InputError);  // an outlet has zero gradient
 }
 
 TEST(Temperature2D, SceneKeysOfTemperatureAreChecked) {

@@ -94,8 +94,17 @@ double Temperature2D::diffusion(std::size_t a) const {
     const double normal_distance = disc_.r_a_to_segment_start(a, s).dot(mesh.segment_normal[s]);
     return (p.temperature[a] - t_s) / std::max(normal_distance, dr_);
   };
-  const double lap = (laplacian_pairs<2, double>(view, {}, p.temperature, a) +
-                      laplacian_boundary_with<2, double>(view, gradient, a)) / p.gamma[a];
+  // The pair part of eq. (12), laplacian_pairs with B = 1, except that a vertex's volume counts
+  // only where it is positive: an opening vertex may hold a negative one (eqs 15-18), which turned
+  // its weight negative and pushed the fluid beside an inlet at T = 1 below T = 0 (by 1e-4 in the
+  // open channel of Temperature2D.InletReleasesParticlesAtItsTemperature).
+  double pairs = 0.0;
+  for (const int b : disc_.particle_pairs.of(a)) {
+    const double volume = std::max(p.volume[b], 0.0);
+    pairs += (volume * 2.0 * disc_.kernel.dw_over_r(view.r_ab(a, static_cast<std::size_t>(b)).norm())) *
+             (p.temperature[a] - p.temperature[b]);
+  }
+  const double lap = (pairs + laplacian_boundary_with<2, double>(view, gradient, a)) / p.gamma[a];
   return spec_.diffusivity * lap;
 }
 

@@ -94,19 +94,49 @@ TEST(ResourceEstimate, TinyOutputIntervalsAndHugeViscositiesAreRefused) {
             std::string::npos);
 }
 
-// The crossing check compares every pair of input edges: a 20,000-point polyline ran for minutes.
-TEST(ResourceEstimate, AVeryLongPolylineIsRefused) {
+std::string with_boundary_points(const std::string& points) {
+  std::string text = kTank;
+  const std::string box = "shape = \"box\"\nmin = [0, 0]\nmax = [1, 1]";
+  text.replace(text.find(box), box.size(), "points = " + points);
+  return text;
+}
+
+// The crossing check compared every pair of input edges: a 20,000-point polyline ran for
+// minutes, and was refused. It now compares edges that share a cell of a grid: a few per edge.
+// At points 1/1000 dr apart (as here) the discretisation would still run for minutes, with
+// 8000 segments in each support: that is refused, by the boundary neighbour pairs.
+TEST(ResourceEstimate, AVeryLongPolylineIsNotRefusedForItsCrossingCheck) {
   std::string points = "[";
   for (int k = 0; k <= 20000; ++k)
     points += (k ? ", [" : "[") + std::to_string(k * 5e-5) + ", 0.0]";
   points += ", [1.0, 1.0], [0.0, 1.0]]\nclosed = true";
-  std::string text = kTank;
-  const std::string box = "shape = \"box\"\nmin = [0, 0]\nmax = [1, 1]";
-  text.replace(text.find(box), box.size(), "points = " + points);
-  const auto scene = parse_scene(text, "tank.toml");
-  EXPECT_DOUBLE_EQ(estimate_resources(scene).n_edge_pairs, 0.5 * 20003.0 * 20002.0);
-  EXPECT_NE(refusal(scene, false).find("boundary edge pairs 2e+08 > 2e+07"), std::string::npos)
-      << refusal(scene, false);
+  const auto scene = parse_scene(with_boundary_points(points), "tank.toml");
+  const auto e = estimate_resources(scene);
+  EXPECT_LT(e.n_edge_pairs, 10.0 * 20003.0);
+  EXPECT_GE(e.n_vertices, 20003.0);
+  EXPECT_NEAR(e.n_boundary_pairs, 20000.0 * 0.4 / 5e-5, 1e6);
+  const std::string why = refusal(scene, false);
+  EXPECT_EQ(why.find("boundary edge pairs"), std::string::npos) << why;
+  EXPECT_NE(why.find("boundary neighbour pairs 1.6e+08 > 5e+07"), std::string::npos) << why;
+  // the same wall at dr spacing: 20,000 points, nothing refused
+  std::string at_dr = "[";
+  for (int k = 0; k <= 20000; ++k) at_dr += (k ? ", [" : "[") + std::to_string(k * 0.05) + ", 0.0]";
+  at_dr += ", [1000.0, 1.0], [0.0, 1.0]]\nclosed = true";
+  const auto long_tank = parse_scene(with_boundary_points(at_dr), "tank.toml");
+  EXPECT_LT(estimate_resources(long_tank).n_edge_pairs, 10.0 * 20003.0);
+  EXPECT_EQ(refusal(long_tank, false), "");
+}
+
+// Long edges that all span each other's boxes (teeth 1 m long, 1e-4 m apart) are still compared
+// pairwise: that is budgeted and refused.
+TEST(ResourceEstimate, ATangleOfLongEdgesIsRefused) {
+  std::string points = "[";
+  for (int k = 0; k <= 10000; ++k)
+    points += (k ? ", [" : "[") + std::to_string(k % 2) + ", " + std::to_string(k % 2 + k * 1e-4) + "]";
+  points += "]\nclosed = true";
+  const auto scene = parse_scene(with_boundary_points(points), "tank.toml");
+  EXPECT_GT(estimate_resources(scene).n_edge_pairs, 2e7);
+  EXPECT_NE(refusal(scene, false).find("boundary edge pairs"), std::string::npos) << refusal(scene, false);
 }
 
 }  // namespace

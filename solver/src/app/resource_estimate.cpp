@@ -9,6 +9,7 @@
 #include <sstream>
 #include <vector>
 
+#include "boundary_mesh_2d.hpp"
 #include "format.hpp"
 #include "input_error.hpp"
 
@@ -63,15 +64,19 @@ ResourceEstimate estimate_resources(const Scene& scene) {
   ResourceEstimate e;
   const double dr = scene.numerics.dr, h = scene.numerics.h();
   Box all;
-  double n_edges = 0.0;
   for (const auto& line : scene.boundaries) {
-    n_edges += static_cast<double>(line.points.size()) - (line.closed ? 0.0 : 1.0);
     double length = 0.0;
     const std::size_t n = line.points.size();
     for (std::size_t k = 0; k + 1 < n + (line.closed ? 1 : 0); ++k) {
-      length += (line.points[(k + 1) % n] - line.points[k]).norm();
+      const double l = (line.points[(k + 1) % n] - line.points[k]).norm();
+      length += l;
+      // Its m segments of length l / m each see 4 h m / l segments of the same wall: many more
+      // than 4 h / dr where the points lie much closer than dr.
+      const double m = line.refine ? std::max(1.0, std::round(l / dr)) : 1.0;
+      e.n_boundary_pairs += m * m * 4.0 * h / l;
     }
-    e.n_vertices += line.refine ? std::ceil(length / dr) + 1.0 : static_cast<double>(n);
+    e.n_vertices += line.refine ? std::max(std::ceil(length / dr) + 1.0, static_cast<double>(n))
+                                : static_cast<double>(n);
     for (const auto& p : line.points) all.add(p);
   }
   for (const auto& region : scene.fluids) {
@@ -80,7 +85,7 @@ ResourceEstimate estimate_resources(const Scene& scene) {
     e.n_free += polygon_area(region.polygon) / (dr * dr);
     e.n_lattice_points += box.area() / (dr * dr);
   }
-  e.n_edge_pairs = 0.5 * n_edges * (n_edges - 1.0);
+  e.n_edge_pairs = crossing_check_work(scene.boundaries, dr).pairs;
   Vec2 extent = all.hi - all.lo;
   if (scene.periodicity.periodic[0]) extent.x() = scene.periodicity.length.x();
   const double cell = 2.0 * h;
@@ -166,6 +171,7 @@ void check_resources(const Scene& scene, bool force, std::ostream& log,
   limit("lattice points", e.n_lattice_points, budget.lattice_points);
   limit("cells", e.n_cells, budget.cells);
   limit("boundary edge pairs", e.n_edge_pairs, budget.edge_pairs);
+  limit("boundary neighbour pairs", e.n_boundary_pairs, budget.boundary_pairs);
   limit("memory", e.memory_bytes, budget.memory_bytes, true);
   if (scene.flow) {
     limit("snapshots", e.n_snapshots, budget.snapshots);

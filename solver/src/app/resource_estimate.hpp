@@ -17,7 +17,8 @@ struct ResourceEstimate {
   double n_vertices = 0.0;        // boundary length / dr (+ one per polyline)
   double n_lattice_points = 0.0;  // sum of fluid region bounding boxes / dr^2, what the fill sweeps
   double n_cells = 0.0;           // cells of the neighbour grid (side 2 h) over the scene's box
-  double n_edge_pairs = 0.0;      // pairs of input polyline edges the crossing check compares
+  double n_edge_pairs = 0.0;      // pairs of input edges the crossing check compares (at most)
+  double n_boundary_pairs = 0.0;  // segments within the support of each wall segment, summed
   double memory_bytes = 0.0;      // particle fields, neighbour pairs, PPE matrix, cells
   double n_snapshots = 0.0;       // flow runs: end / output.interval + 1
   double snapshot_bytes = 0.0;
@@ -32,7 +33,12 @@ struct ResourceBudget {
   double particles = 2e7;
   double lattice_points = 1e8;
   double cells = 2e8;
-  double edge_pairs = 2e7;  // the crossing check is O(edges^2): 2e7 pairs take some 10 s
+  // The crossing check compares only edges whose boxes share a cell of its grid (linear along a
+  // wall of short edges); a tangle of long edges spanning each other's boxes is still quadratic.
+  double edge_pairs = 2e7;
+  // Points much closer than dr (a wall digitised finer than the particles) put thousands of
+  // segments in each support: 1.6e8 pairs (20,000 points 1/1000 dr apart) ran for minutes.
+  double boundary_pairs = 5e7;
   double memory_bytes = 16.0 * 1024 * 1024 * 1024;    // 16 GiB
   double snapshot_bytes = 50.0 * 1024 * 1024 * 1024;  // 50 GiB
   double snapshots = 1e5;

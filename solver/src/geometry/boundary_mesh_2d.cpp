@@ -1,7 +1,9 @@
 // Building and validating the 2-D boundary mesh; see boundary_mesh_2d.hpp.
 #include "boundary_mesh_2d.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 #include <optional>
@@ -58,6 +60,7 @@ std::vector<Edge> collect_edges(std::span<const PolylineSpec> polylines) {
   std::vector<Edge> edges;
   for (std::size_t i = 0; i < polylines.size(); ++i) {
     const auto& pts = polylines[i].points;
+    if (pts.size() < 2) continue;
     const std::size_t n_edges = polylines[i].closed ? pts.size() : pts.size() - 1;
     for (std::size_t k = 0; k < n_edges; ++k) {
       edges.push_back({static_cast<int>(i), static_cast<int>(k), pts[k], pts[(k + 1) % pts.size()]});
@@ -66,50 +69,164 @@ std::vector<Edge> collect_edges(std::span<const PolylineSpec> polylines) {
   return edges;
 }
 
-// Rejects crossings, touchings and overlaps between input edges. Edges sharing exactly one end
-// point are neighbours along a chain: only a fold back onto each other is an error for them.
-void check_intersections(std::span<const PolylineSpec> polylines, double tol,
-                         std::string_view source) {
-  const auto edges = collect_edges(polylines);
-  auto fail = [&](const Edge& a, const Edge& b, const Vec2& at, const char* what) {
-    throw InputError(where(source, polylines[a.polyline]) + ": segment " + std::to_string(a.index) +
-                     " " + what + " segment " + std::to_string(b.index) + " of boundary '" +
-                     polylines[b.polyline].name + "' at " + format_point<2>(at) +
-                     " (boundaries must not self-intersect or cross)");
-  };
-  for (std::size_t i = 0; i < edges.size(); ++i) {
-    const Edge& a = edges[i];
-    const Vec2 a_lo = a.p.cwiseMin(a.q).array() - tol;
-    const Vec2 a_hi = a.p.cwiseMax(a.q).array() + tol;
-    for (std::size_t j = i + 1; j < edges.size(); ++j) {
-      const Edge& b = edges[j];
-      if ((b.p.cwiseMax(b.q) - a_lo).minCoeff() < 0.0 || (a_hi - b.p.cwiseMin(b.q)).minCoeff() < 0.0) {
-        continue;
+// The crossing check's broad phase: the edges' boxes, widened by tol, binned on a uniform grid
+// whose side is the median edge's extent (doubled until the boxes cover at most 4 cells per edge
+// on average, so a few long edges do not flood it), keeping only the occupied cells: along a
+// wall of short edges each edge shares cells with a few neighbours only. Two edges are compared
+// once, in the cell that holds the lower left corner of the overlap of their boxes.
+struct EdgeGrid {
+  std::vector<Vec2> lo, hi;  // per edge, widened by tol
+  Vec2 origin = Vec2::Zero();
+  double side = std::numeric_limits<double>::infinity();
+  double nx = 1.0, ny = 1.0;
+  std::vector<std::pair<std::uint64_t, int>> entries;  // (cell, edge), sorted
+
+  // 0 for a NaN (a non-finite box, one cell); clamped to the grid.
+  static double index(double t, double n) { return t >= 0.0 ? std::min(std::floor(t), n - 1.0) : 0.0; }
+  double column(double x) const { return index((x - origin.x()) / side, nx); }
+  double row(double y) const { return index((y - origin.y()) / side, ny); }
+  std::uint64_t cell(double ix, double iy) const { return static_cast<std::uint64_t>(ix + nx * iy); }
+};
+
+EdgeGrid make_edge_grid(const std::vector<Edge>& edges, double tol) {
+  EdgeGrid g;
+  const std::size_t n = edges.size();
+  g.lo.resize(n), g.hi.resize(n);
+  Vec2 all_lo = Vec2::Constant(std::numeric_limits<double>::infinity()), all_hi = -all_lo;
+  std::vector<double> extent(n);
+  for (std::size_t e = 0; e < n; ++e) {
+    g.lo[e] = edges[e].p.cwiseMin(edges[e].q).array() - tol;
+    g.hi[e] = edges[e].p.cwiseMax(edges[e].q).array() + tol;
+    all_lo = all_lo.cwiseMin(g.lo[e]), all_hi = all_hi.cwiseMax(g.hi[e]);
+    extent[e] = (g.hi[e] - g.lo[e]).maxCoeff();
+  }
+  const Vec2 size = all_hi - all_lo;
+  if (n > 0 && size.allFinite()) {  // otherwise one cell: every pair compared
+    std::nth_element(extent.begin(), extent.begin() + n / 2, extent.end());
+    g.origin = all_lo;
+    for (double side = extent[n / 2]; std::isfinite(side) && side > 0.0; side *= 2.0) {
+      g.side = side;
+      g.nx = std::floor(size.x() / side) + 1.0, g.ny = std::floor(size.y() / side) + 1.0;
+      if (g.nx * g.ny > 1e18) continue;  // cell numbers must fit 64 bits
+      double covered = 0.0;
+      for (std::size_t e = 0; e < n; ++e) {
+        covered += (g.column(g.hi[e].x()) - g.column(g.lo[e].x()) + 1.0) *
+                   (g.row(g.hi[e].y()) - g.row(g.lo[e].y()) + 1.0);
       }
-      const bool share_pp = (a.p - b.p).norm() < tol, share_pq = (a.p - b.q).norm() < tol;
-      const bool share_qp = (a.q - b.p).norm() < tol, share_qq = (a.q - b.q).norm() < tol;
-      const int n_shared = share_pp + share_pq + share_qp + share_qq;
-      if (n_shared >= 2) fail(a, b, a.p, "duplicates");
-      if (n_shared == 1) {
-        const Vec2 a_other = (share_pp || share_pq) ? a.q : a.p;
-        const Vec2 b_other = (share_pp || share_qp) ? b.q : b.p;
-        if (distance_to_segment(a_other, b.p, b.q) < tol) fail(a, b, a_other, "folds back onto");
-        if (distance_to_segment(b_other, a.p, a.q) < tol) fail(a, b, b_other, "folds back onto");
-        continue;
-      }
-      const Vec2 ea = a.q - a.p, eb = b.q - b.p;
-      const double d1 = cross(ea, b.p - a.p), d2 = cross(ea, b.q - a.p);
-      const double d3 = cross(eb, a.p - b.p), d4 = cross(eb, a.q - b.p);
-      if (d1 * d2 < 0.0 && d3 * d4 < 0.0) fail(a, b, a.p + ea * (d3 / (d3 - d4)), "crosses");
-      for (const Vec2* end : {&b.p, &b.q}) {
-        if (distance_to_segment(*end, a.p, a.q) < tol) fail(a, b, *end, "touches");
-      }
-      for (const Vec2* end : {&a.p, &a.q}) {
-        if (distance_to_segment(*end, b.p, b.q) < tol) fail(a, b, *end, "touches");
+      if (covered <= 4.0 * static_cast<double>(n) + 64.0) break;
+    }
+    if (!(std::isfinite(g.side) && g.side > 0.0)) g.side = std::numeric_limits<double>::infinity(), g.nx = g.ny = 1.0;
+  }
+  for (std::size_t e = 0; e < n; ++e) {
+    for (double iy = g.row(g.lo[e].y()); iy <= g.row(g.hi[e].y()); iy += 1.0) {
+      for (double ix = g.column(g.lo[e].x()); ix <= g.column(g.hi[e].x()); ix += 1.0) {
+        g.entries.emplace_back(g.cell(ix, iy), static_cast<int>(e));
       }
     }
   }
+  std::sort(g.entries.begin(), g.entries.end());
+  return g;
 }
+
+// Calls visit(first, last) for each occupied cell's run of entries.
+template <typename Visit>
+void for_each_cell(const EdgeGrid& g, Visit&& visit) {
+  for (std::size_t first = 0; first < g.entries.size();) {
+    std::size_t last = first + 1;
+    while (last < g.entries.size() && g.entries[last].first == g.entries[first].first) ++last;
+    visit(first, last);
+    first = last;
+  }
+}
+
+CrossingCheckWork work_of(const EdgeGrid& g) {
+  CrossingCheckWork w;
+  w.cell_entries = static_cast<double>(g.entries.size());
+  for_each_cell(g, [&](std::size_t first, std::size_t last) {
+    const double m = static_cast<double>(last - first);
+    w.cells += 1.0;
+    w.pairs += 0.5 * m * (m - 1.0);
+  });
+  return w;
+}
+
+struct PairFailure {
+  Vec2 at;
+  const char* what;
+};
+
+// The exact test of one pair of input edges: crossings, touchings and overlaps. Edges sharing
+// exactly one end point are neighbours along a chain: only a fold back onto each other is an
+// error for them.
+std::optional<PairFailure> compare_edges(const Edge& a, const Edge& b, double tol) {
+  const bool share_pp = (a.p - b.p).norm() < tol, share_pq = (a.p - b.q).norm() < tol;
+  const bool share_qp = (a.q - b.p).norm() < tol, share_qq = (a.q - b.q).norm() < tol;
+  const int n_shared = share_pp + share_pq + share_qp + share_qq;
+  if (n_shared >= 2) return PairFailure{a.p, "duplicates"};
+  if (n_shared == 1) {
+    const Vec2 a_other = (share_pp || share_pq) ? a.q : a.p;
+    const Vec2 b_other = (share_pp || share_qp) ? b.q : b.p;
+    if (distance_to_segment(a_other, b.p, b.q) < tol) return PairFailure{a_other, "folds back onto"};
+    if (distance_to_segment(b_other, a.p, a.q) < tol) return PairFailure{b_other, "folds back onto"};
+    return std::nullopt;
+  }
+  const Vec2 ea = a.q - a.p, eb = b.q - b.p;
+  const double d1 = cross(ea, b.p - a.p), d2 = cross(ea, b.q - a.p);
+  const double d3 = cross(eb, a.p - b.p), d4 = cross(eb, a.q - b.p);
+  if (d1 * d2 < 0.0 && d3 * d4 < 0.0) return PairFailure{a.p + ea * (d3 / (d3 - d4)), "crosses"};
+  for (const Vec2* end : {&b.p, &b.q}) {
+    if (distance_to_segment(*end, a.p, a.q) < tol) return PairFailure{*end, "touches"};
+  }
+  for (const Vec2* end : {&a.p, &a.q}) {
+    if (distance_to_segment(*end, b.p, b.q) < tol) return PairFailure{*end, "touches"};
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+CrossingCheckWork crossing_check_work(std::span<const PolylineSpec> polylines, double dr) {
+  return work_of(make_edge_grid(collect_edges(polylines), 1e-6 * dr));
+}
+
+// Rejects crossings, touchings and overlaps between input edges. Of several, the one reported is
+// the first pair in input order, as a comparison of every pair would find it.
+CrossingCheckWork check_boundary_crossings(std::span<const PolylineSpec> polylines, double dr,
+                                           std::string_view source) {
+  const double tol = 1e-6 * dr;
+  const auto edges = collect_edges(polylines);
+  const EdgeGrid g = make_edge_grid(edges, tol);
+  CrossingCheckWork work = work_of(g);
+  work.pairs = 0.0;
+  std::optional<std::pair<int, int>> worst;  // the first failing pair in input order
+  std::optional<PairFailure> failure;
+  for_each_cell(g, [&](std::size_t first, std::size_t last) {
+    const std::uint64_t here = g.entries[first].first;
+    for (std::size_t u = first; u < last; ++u) {
+      const int i = g.entries[u].second;
+      for (std::size_t w = u + 1; w < last; ++w) {
+        const int j = g.entries[w].second;
+        work.pairs += 1.0;
+        const Vec2 lo = g.lo[i].cwiseMax(g.lo[j]), hi = g.hi[i].cwiseMin(g.hi[j]);
+        if ((hi - lo).minCoeff() < 0.0) continue;                     // the boxes are apart
+        if (g.cell(g.column(lo.x()), g.row(lo.y())) != here) continue;  // compared in another cell
+        if (worst && std::pair(i, j) > *worst) continue;
+        if (auto f = compare_edges(edges[i], edges[j], tol)) worst = std::pair(i, j), failure = f;
+      }
+    }
+  });
+  if (worst) {
+    const Edge& a = edges[worst->first];
+    const Edge& b = edges[worst->second];
+    throw InputError(where(source, polylines[a.polyline]) + ": segment " + std::to_string(a.index) +
+                     " " + failure->what + " segment " + std::to_string(b.index) + " of boundary '" +
+                     polylines[b.polyline].name + "' at " + format_point<2>(failure->at) +
+                     " (boundaries must not self-intersect or cross)");
+  }
+  return work;
+}
+
+namespace {
 
 std::vector<Vec2> refined_points(const PolylineSpec& line, double dr) {
   std::vector<Vec2> out;
@@ -205,7 +322,7 @@ BoundaryMesh2D build_boundary_mesh_2d(std::span<const PolylineSpec> input, doubl
     }
     check_points(line, dr, source);
   }
-  check_intersections(polylines, tol, source);
+  check_boundary_crossings(polylines, dr, source);
   const auto successor = find_successors(polylines, tol, source, periodicity);
 
   BoundaryMesh2D mesh;

@@ -55,6 +55,24 @@ struct BoundaryMesh2D {
   std::vector<Vec2> segment_ends() const;
 };
 
+// The work of the crossing check: the input edges' boxes are binned on a uniform grid (about as
+// many cells as edges, a cell no smaller than the median edge) and only edges sharing a cell are
+// compared, with the exact predicate, so a wall of n short edges costs O(n) comparisons, not
+// n^2 / 2. pairs counts the comparisons of edges sharing a cell (crossing_check_work: before
+// any is made, an upper bound the resource estimate budgets; what check_boundary_crossings made).
+struct CrossingCheckWork {
+  double cells = 0.0;
+  double cell_entries = 0.0;  // sum over edges of the cells their boxes cover
+  double pairs = 0.0;
+};
+CrossingCheckWork crossing_check_work(std::span<const PolylineSpec> polylines, double dr);
+
+// Throws InputError naming the boundary, both segments and the point where two input edges cross,
+// touch, overlap or fold back onto each other (the first such pair in input order); otherwise
+// returns the work done. build_boundary_mesh_2d calls it.
+CrossingCheckWork check_boundary_crossings(std::span<const PolylineSpec> polylines, double dr,
+                                           std::string_view source);
+
 // source names the file the polylines came from, for error messages. In a periodic direction an
 // end of a polyline may join a start one period away (a wall running along a periodic channel).
 BoundaryMesh2D build_boundary_mesh_2d(std::span<const PolylineSpec> polylines, double dr,

@@ -317,7 +317,14 @@ int run_flow_2d(const Scene& scene, const FlowRunOptions& options) {
 
   const double dr = scene.numerics.dr, h = scene.numerics.h();
   auto mesh = build_boundary_mesh_2d(scene.boundaries, dr, scene.source, scene.periodicity);
-  const auto fluid = fill_fluid_2d(scene.fluids, mesh, dr, scene.lattice, scene.source, scene.periodicity);
+  std::vector<std::string> fill_warnings;  // fluid regions trimmed by the walls
+  const auto fluid = fill_fluid_2d(scene.fluids, mesh, dr, scene.lattice, scene.source, scene.periodicity,
+                                   &fill_warnings);
+  std::string warnings;
+  for (const auto& w : fill_warnings) {
+    std::cerr << "sluice: warning: " << w << "\n";
+    warnings += (warnings.empty() ? "" : "; ") + w;
+  }
   auto disc = make_usaw_discretisation_2d(std::move(mesh), fluid, dr, h, scene.source, scene.periodicity);
   auto& p = disc.particles;
 
@@ -492,7 +499,9 @@ int run_flow_2d(const Scene& scene, const FlowRunOptions& options) {
                        {"seconds_neighbours", total.neighbours}, {"seconds_operators", total.operators},
                        {"seconds_ppe_assembly", total.ppe_assembly}, {"seconds_ppe_solve", total.ppe_solve},
                        {"ledger_initial_mass", initial_mass}, {"ledger_worst_closure", worst_closure}},
-                      {{"command", "run"}, {"cause", cause}});
+                      warnings.empty() ? std::map<std::string, std::string>{{"command", "run"}, {"cause", cause}}
+                                       : std::map<std::string, std::string>{
+                                             {"command", "run"}, {"cause", cause}, {"warnings", warnings}});
   };
   // One line on stderr when the run starts and when it ends (the progress line covers a terminal),
   // and both in OUT/run.log, appended across restarts.

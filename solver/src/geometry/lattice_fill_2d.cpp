@@ -70,7 +70,7 @@ std::string nearest_boundary(const Vec2& p, const BoundaryMesh2D& mesh) {
 
 std::vector<Vec2> fill_fluid_2d(std::span<const FluidRegionSpec> regions, const BoundaryMesh2D& mesh,
                                 double dr, const LatticeOptions& options, std::string_view source,
-                                const Periodicity<2>& periodicity) {
+                                const Periodicity<2>& periodicity, std::vector<std::string>* warnings) {
   const std::string file(source);
   if (regions.empty()) throw InputError(file + ": no fluid region given");
   if (!(options.perturbation >= 0.0 && options.perturbation <= kMaxLatticePerturbation)) {
@@ -120,8 +120,17 @@ std::vector<Vec2> fill_fluid_2d(std::span<const FluidRegionSpec> regions, const 
     });
     return ok;
   };
+  // Per region: its lattice points kept, and those dropped because they lie outside the walls
+  // (not those within dr/2 of a wall, which the vertex particles' volume stands for).
+  std::vector<std::size_t> n_kept(regions.size(), 0), n_outside(regions.size(), 0);
+  std::vector<char> in_region(regions.size());
   auto in_some_region = [&](Vec2 p) {
-    return std::any_of(regions.begin(), regions.end(), [&](const auto& r) { return in_polygon(p, r.polygon, tol); });
+    bool any = false;
+    for (std::size_t r = 0; r < regions.size(); ++r) {
+      in_region[r] = in_polygon(p, regions[r].polygon, tol);
+      any = any || in_region[r];
+    }
+    return any;
   };
 
   std::vector<Vec2> points;
@@ -154,6 +163,27 @@ std::vector<Vec2> fill_fluid_2d(std::span<const FluidRegionSpec> regions, const 
                          nearest_boundary(p, mesh) + "'): an obstacle must be listed clockwise");
       }
       if (winding_above == 1) points.push_back(p);
+      for (std::size_t r = 0; r < regions.size(); ++r) {
+        if (in_region[r]) ++(winding_above == 1 ? n_kept : n_outside)[r];
+      }
+    }
+  }
+  // A region wholly outside the walls is a mistake; one partly outside is how a box is trimmed
+  // to a wall that does not follow the lattice (the inclined wall of verification/hydrostatic_tank).
+  for (std::size_t r = 0; r < regions.size(); ++r) {
+    const std::string name = file + ": fluid region '" + regions[r].name + "'";
+    if (n_kept[r] == 0 && n_outside[r] > 0) {
+      throw InputError(name + " lies outside the boundaries: all " + std::to_string(n_outside[r]) +
+                       " of its lattice points at dr = " + format_number(dr) +
+                       " are outside every wall loop, so it would hold no particle");
+    }
+    if (n_outside[r] > 0 && warnings) {
+      const double share = 100.0 * static_cast<double>(n_outside[r]) /
+                           static_cast<double>(n_outside[r] + n_kept[r]);
+      warnings->push_back(name + ": " + std::to_string(n_outside[r]) + " of its " +
+                          std::to_string(n_outside[r] + n_kept[r]) + " lattice points (" +
+                          format_number(std::round(share * 10.0) / 10.0) +
+                          " %) lie outside the boundaries and are dropped");
     }
   }
   if (points.empty()) {

@@ -22,8 +22,14 @@
 namespace sluice {
 
 // In a periodic direction the lattice covers exactly one period, which must hold a whole number of dr.
+//
+// A region whose every lattice point (of those not within dr/2 of a wall) lies outside the
+// boundaries is bad input (InputError naming it and the count); one partly outside them is
+// trimmed, which is how a box is fitted to an inclined wall, and each such region adds a line to
+// warnings (when given) with the number and share of its lattice points dropped.
 std::vector<Vec2> fill_fluid_2d(std::span<const FluidRegionSpec> regions, const BoundaryMesh2D& mesh,
                                 double dr, const LatticeOptions& options, std::string_view source,
-                                const Periodicity<2>& periodicity = {});
+                                const Periodicity<2>& periodicity = {},
+                                std::vector<std::string>* warnings = nullptr);
 
 }  // namespace sluice

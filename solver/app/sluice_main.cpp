@@ -109,8 +109,7 @@ int main(int argc, char** argv) {
     const auto scene = sluice::read_scene(scene_path, overrides);
     sluice::check_resources(scene, force, std::cerr);
     if (operators->parsed()) {
-      sluice::run_operator_check(scene, out_dir);
-      return 0;
+      return sluice::run_operator_check(scene, out_dir);
     }
     if (!scene.flow) throw sluice::InputError(scene_path + ": key 'time' is missing (needed by `sluice run`)");
     if (dry_run) {

@@ -10,7 +10,9 @@
 
 namespace sluice {
 
-// Writes out_dir/particles.csv, out_dir/resolved_scene.toml and out_dir/summary.json.
-void run_operator_check(const Scene& scene, const std::filesystem::path& out_dir);
+// Writes out_dir/particles.csv, out_dir/resolved_scene.toml and out_dir/summary.json; returns
+// the exit status: 0, or 4 when SIGINT or SIGTERM stopped it (summary status "interrupted", no
+// particles.csv).
+int run_operator_check(const Scene& scene, const std::filesystem::path& out_dir);
 
 }  // namespace sluice

@@ -1,10 +1,13 @@
-"""Fault matrix of `sluice run` (issue 17), each fault with its named outcome:
+"""Fault matrix of `sluice run` and `sluice operators` (issue 17), each fault with its named outcome:
 
 - SIGINT / SIGTERM: exit 4, status "interrupted", a checkpoint; --restart continues bit for bit;
 - kill -9 at a random step: --restart from the last checkpoint continues bit for bit, every
   time-series row whole and none repeated; the default (wall-clock) checkpoint makes this work
   without output.checkpoint_interval;
 - a full disk (writes past RLIMIT_FSIZE fail with EFBIG): exit 3 with the cause, a summary;
+- a real full disk (a small tmpfs in a private mount namespace, skipped where it cannot be
+  mounted): exit 3 with ENOSPC named, no torn row, no empty summary, no temporary left;
+- SIGINT / SIGTERM during `sluice operators`: exit 4, status "interrupted", no particles.csv;
 - a damaged checkpoint, another scene's checkpoint: exit 2 naming what differs.
 The runs are the periodic Poiseuille channel for 2 s (160 steps), single-threaded so that two
 runs are comparable bit for bit."""
@@ -184,3 +187,63 @@ def test_too_many_open_files_is_exit_3_with_a_summary(tmp_path):
     assert proc.returncode == 3, proc.stderr
     assert "Too many open files" in proc.stderr
     assert json.loads((tmp_path / "out" / "summary.json").read_text())["status"] == "failed"
+
+
+def mount_tmpfs_or_skip(disk: Path) -> None:
+    """A tmpfs needs a mount namespace: unshare -r -m (an unprivileged user namespace) or root."""
+    try:
+        probe = subprocess.run(["unshare", "-r", "-m", "sh", "-c", f"mount -t tmpfs -o size=64k sluice_test {disk}"],
+                               capture_output=True, text=True, timeout=30)
+    except (OSError, subprocess.TimeoutExpired) as e:
+        pytest.skip(f"no unshare here ({e}): the full disk is covered by the RLIMIT_FSIZE test")
+    if probe.returncode != 0:
+        pytest.skip("cannot mount a tmpfs here (no user namespaces or privileges: "
+                    f"{probe.stderr.strip()}): the full disk is covered by the RLIMIT_FSIZE test")
+
+
+@pytest.mark.parametrize("size", ["48k", "96k", "160k", "240k"])
+def test_a_real_full_disk_is_exit_3_with_the_cause_and_no_torn_row(tmp_path, size):
+    """A small tmpfs, mounted in a private namespace, fills during the run: ENOSPC (not EFBIG as
+    with RLIMIT_FSIZE) from, by size, summary.json (48k), the checkpoint in HDF5 (96k, 240k) or
+    the snapshot index (160k). The run fails with its step and the cause (exit 3), every
+    time-series row is whole, and summary.json, if the disk could take it, parses (it is never an
+    empty or torn file), and no temporary file is left."""
+    disk, kept = tmp_path / "disk", tmp_path / "kept"
+    disk.mkdir()
+    mount_tmpfs_or_skip(disk)
+    out = disk / "out"
+    args = " ".join(f"'{a}'" for a in command(out, "output.checkpoint_wall_time=0"))
+    script = (f"mount -t tmpfs -o size={size} sluice_test {disk} && {{ {args}; rc=$?; "
+              f"cp -a {out} {kept}; exit $rc; }}")
+    proc = subprocess.run(["unshare", "-r", "-m", "sh", "-c", script], capture_output=True, text=True,
+                          env=ENV, timeout=300)
+    assert proc.returncode == 3, proc.stderr
+    assert "No space left on device" in proc.stderr, proc.stderr
+    assert "sluice: run failed at step " in proc.stderr or "and no summary.json" in proc.stderr, proc.stderr
+    if (kept / "diagnostics.csv").read_text():  # at 48k not even its header fitted
+        rows = physics_rows(kept)  # asserts that no row is torn
+        assert [int(r[0]) for r in rows] == list(range(1, len(rows) + 1))
+    if (kept / "summary.json").exists():
+        assert json.loads((kept / "summary.json").read_text())["status"] == "failed"
+    assert not list(kept.glob("*.tmp")), list(kept.iterdir())
+
+
+OPERATOR_SCENE = ROOT / "reports" / "tests" / "fuzz_seeds" / "operators.toml"
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_a_signal_stops_the_operator_check_with_exit_4(tmp_path, sig):
+    """`sluice operators` keeps the contract of `sluice run`: exit 4, a summary with status
+    "interrupted" and its cause, no particles.csv (nor a partial one)."""
+    out = tmp_path / "out"
+    args = [str(SLUICE), "operators", str(OPERATOR_SCENE), "--out", str(out), "--set", "numerics.dr=0.004"]
+    proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=ENV)
+    wait_for(lambda: (out / "resolved_scene.toml").exists(), proc)
+    proc.send_signal(sig)
+    stderr = proc.communicate(timeout=120)[1].decode()
+    assert proc.returncode == 4, stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "interrupted" and summary["command"] == "operators"
+    assert summary["cause"].startswith(signal.Signals(sig).name + " ")
+    assert f"sluice: interrupted ({signal.Signals(sig).name} " in stderr
+    assert not (out / "particles.csv").exists() and not (out / "particles.csv.tmp").exists()

@@ -392,10 +392,15 @@ void SnapshotWriter::write_index() const {
   const fs::path index_tmp = out_dir_ / "snapshots.xmf.tmp";
   try {
     {
+      errno = 0;
       std::ofstream out(index_tmp, std::ios::binary | std::ios::trunc);
       out << index_text(records_, boundary_);
       out.close();
-      if (!out) throw std::runtime_error("snapshot: cannot write " + index_tmp.string());
+      const int err = errno;  // the failed write's, e.g. ENOSPC on a full disk
+      if (!out) {
+        throw std::runtime_error("snapshot: cannot write " + index_tmp.string() +
+                                 (err ? std::string(": ") + std::strerror(err) : std::string()));
+      }
     }
     commit(index_tmp, index, "snapshot");
   } catch (...) {

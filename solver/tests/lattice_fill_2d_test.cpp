@@ -69,5 +69,48 @@ TEST(LatticeFill2D, PerturbationStaysWithinItsBound) {
   EXPECT_THROW(fill_fluid_2d(kUnitBox, box_mesh(0.1), 0.1, options, "s"), InputError);
 }
 
+
+// A region partly outside the walls is trimmed with a warning that counts the points dropped; one
+// wholly outside them (inside the boundaries' box) is refused, naming it.
+TEST(LatticeFill2D, ARegionOutsideTheWallsIsCountedOrRefused) {
+  const double dr = 0.1;
+  const std::vector<Vec2> tri = {{0, 0}, {1, 0}, {0, 1}};
+  const auto mesh = build_boundary_mesh_2d(std::vector<PolylineSpec>{{"t", tri, true, BoundaryKind::wall, true, {}}}, dr, "s.toml");
+  std::vector<std::string> warnings;
+  const auto pts = fill_fluid_2d(kUnitBox, mesh, dr, {}, "s.toml", {}, &warnings);
+  ASSERT_EQ(warnings.size(), 1u);
+  // Lattice points of the unit box not within dr/2 of a wall: those inside the triangle are kept,
+  // the others (x + y > 1 + dr/(2 cos 45)) are dropped and counted.
+  std::size_t outside = 0;
+  for (int i = 0; i <= 10; ++i) {
+    for (int j = 0; j <= 10; ++j) {
+      const Vec2 p(i * dr, j * dr);
+      bool near = false;
+      for (std::size_t s = 0; s < mesh.n_segments(); ++s) {
+        near = near || distance_to_segment(p, mesh.segment_start(s), mesh.segment_end(s)) < 0.5 * dr * (1 - 1e-9);
+      }
+      if (!near && p.x() + p.y() > 1.0) ++outside;
+    }
+  }
+  EXPECT_NE(warnings[0].find("s.toml: fluid region 'water': " + std::to_string(outside) + " of its " +
+                             std::to_string(outside + pts.size()) + " lattice points ("),
+            std::string::npos)
+      << warnings[0] << " (" << outside << " outside, " << pts.size() << " kept)";
+  EXPECT_TRUE(fill_fluid_2d(std::vector<FluidRegionSpec>{{"w", {{0.1, 0.1}, {0.3, 0.1}, {0.1, 0.3}}}}, mesh, dr, {},
+                            "s.toml", {}, &warnings).size() > 0);
+  EXPECT_EQ(warnings.size(), 1u);  // a region inside the walls: no warning
+  try {
+    fill_fluid_2d(std::vector<FluidRegionSpec>{{"w", {{0.1, 0.1}, {0.3, 0.1}, {0.1, 0.3}}},
+                                               {"corner", {{0.7, 0.7}, {1.0, 0.7}, {1.0, 1.0}, {0.7, 1.0}}}},
+                  mesh, dr, {}, "s.toml");
+    FAIL() << "a region outside the walls was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("s.toml: fluid region 'corner' lies outside the boundaries: all 16 of its "
+                                         "lattice points at dr = 0.1"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace sluice

@@ -75,7 +75,7 @@ TEST(LatticeFill2D, PerturbationStaysWithinItsBound) {
 TEST(LatticeFill2D, ARegionOutsideTheWallsIsCountedOrRefused) {
   const double dr = 0.1;
   const std::vector<Vec2> tri = {{0, 0}, {1, 0}, {0, 1}};
-  const auto mesh = build_boundary_mesh_2d(std::vector<PolylineSpec>{{"t", tri, true, BoundaryKind::wall, true, {}}}, dr, "s.toml");
+  const auto mesh = build_boundary_mesh_2d(std::vector<PolylineSpec>{{"t", tri, true, BoundaryKind::wall, true, {}, {}, {}}}, dr, "s.toml");
   std::vector<std::string> warnings;
   const auto pts = fill_fluid_2d(kUnitBox, mesh, dr, {}, "s.toml", {}, &warnings);
   ASSERT_EQ(warnings.size(), 1u);

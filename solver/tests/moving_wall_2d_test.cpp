@@ -84,10 +84,10 @@ TEST(MovingWall2D, VerticesAndSegmentsMoveWithTheirWallAndCornersBetweenTwoVeloc
   periodicity.length = Vec2(2.0, 0.0);
   std::vector<PolylineSpec> plates(3);
   plates[0] = {"slow",        {{0.0, 0.0}, {1.0, 0.0}}, false, BoundaryKind::wall, true, {},
-               Vec2(1.0, 0.0)};
+               Vec2(1.0, 0.0), {}};
   plates[1] = {"fast",        {{1.0, 0.0}, {2.0, 0.0}}, false, BoundaryKind::wall, true, {},
-               Vec2(3.0, 0.0)};
-  plates[2] = {"top", {{2.0, 1.0}, {0.0, 1.0}}, false, BoundaryKind::wall, true, {}, Vec2::Zero()};
+               Vec2(3.0, 0.0), {}};
+  plates[2] = {"top", {{2.0, 1.0}, {0.0, 1.0}}, false, BoundaryKind::wall, true, {}, Vec2::Zero(), {}};
   const auto joint = build_boundary_mesh_2d(plates, 0.1, "t", periodicity);
   for (std::size_t v = 0; v < joint.n_vertices(); ++v) {
     const bool joint_vertex =

@@ -113,6 +113,10 @@ kind = "line"
 from = [0.1, 0.1]
 to = [0.9, 0.1]
 n_points = 5
+[[probe]]
+name = "gauges"
+kind = "elevation"
+x = [0.25, 0.75]
 )";
 
 const std::string kTank = R"(

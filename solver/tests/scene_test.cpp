@@ -329,5 +329,28 @@ TEST(Scene, FluidAndProbesMustReachIntoTheBoundariesBox) {
   EXPECT_NE(error_of(kFlowScene + line).find("'probe.0.to' = (0.5, 1.5)"), std::string::npos);
 }
 
+TEST(Scene, ReadsElevationGauges) {
+  const std::string gauges =
+      "[[probe]]\nname = \"eta\"\nkind = \"elevation\"\nx = [0.25, 1, 0.75]\n";
+  const Scene scene = parse_scene(kFlowScene + gauges, "case.toml");
+  ASSERT_EQ(scene.flow->probes.size(), 1u);
+  EXPECT_EQ(scene.flow->probes[0].kind, ProbeSpec::Kind::elevation);
+  EXPECT_EQ(scene.flow->probes[0].x, (std::vector<double>{0.25, 1.0, 0.75}));
+  EXPECT_NE(error_of(kFlowScene + gauges, {"probe.0.x=[0.5, 1.5]"})
+                .find("'probe.0.x[1]' = 1.5 lies outside the boundaries' box [0, 1] x [0, 1]"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of(kFlowScene + gauges, {"probe.0.x=[]"}).find("'probe.0.x' must list at least one"),
+      std::string::npos);
+  EXPECT_NE(error_of(kFlowScene + gauges, {"probe.0.x=[0.5, \"a\"]"})
+                .find("'probe.0.x' must be an array of numbers"),
+            std::string::npos);
+  EXPECT_NE(error_of(kFlowScene + gauges + "field = \"velocity\"\n").find("'probe.0.field'"),
+            std::string::npos);
+  EXPECT_NE(error_of(kFlowScene + "[[probe]]\nname = \"eta\"\nkind = \"elevation\"\n")
+                .find("'probe.0.x' is missing"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace sluice

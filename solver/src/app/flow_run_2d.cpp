@@ -381,7 +381,7 @@ int run_flow_2d(const Scene& scene, const FlowRunOptions& options) {
                       {{"command", "run --dry-run"}});
     return 0;
   }
-  ProbeWriter probes(flow.probes, out, options.restart);
+  ProbeWriter probes(flow.probes, out, options.restart, dr);
   std::FILE* diag = std::fopen((out / "diagnostics.csv").c_str(), options.restart ? "a" : "w");
   if (!diag) throw std::runtime_error("cannot write " + (out / "diagnostics.csv").string());
   if (!options.restart) {

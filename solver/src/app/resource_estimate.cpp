@@ -100,8 +100,11 @@ ResourceEstimate estimate_resources(const Scene& scene) {
   e.snapshot_bytes = e.n_snapshots * e.n_particles() * 8.0 * values_per_particle;
   double probe_points = 0.0;
   for (const auto& probe : flow.probes) {
-    probe_points +=
-        probe.kind == ProbeSpec::Kind::point ? 1.0 : static_cast<double>(probe.n_points);
+    // an elevation gauge passes over the particles once per gauge (then searches its column)
+    probe_points += probe.kind == ProbeSpec::Kind::point ? 1.0
+                    : probe.kind == ProbeSpec::Kind::elevation
+                        ? static_cast<double>(probe.x.size())
+                        : static_cast<double>(probe.n_points);
   }
   // The first dt, as ProjectionStep2D::allowed_dt takes it, from the initial velocity and the
   // openings' inflow speeds; a step never crosses an output time.

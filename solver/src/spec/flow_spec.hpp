@@ -83,12 +83,13 @@ struct OutputOptions {
 };
 
 struct ProbeSpec {
-  enum class Kind { point, line, section };
+  enum class Kind { point, line, section, elevation };
   std::string name;
   Kind kind = Kind::point;
   Vec2 from = Vec2::Zero(), to = Vec2::Zero();  // point: from only
   int n_points = 21;                            // line
   std::string field = "pressure";               // point/line: pressure or velocity
+  std::vector<double> x;                        // elevation: the gauges' positions, m
 };
 
 struct InitialState {

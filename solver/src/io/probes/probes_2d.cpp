@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -40,8 +41,53 @@ Vec2 shepard_velocity(const UsawDiscretisation2D& disc, const Vec2& x) {
   return shepard<Vec2>(disc, x, [&](std::size_t b) { return disc.particles.velocity[b]; }, Vec2::Zero());
 }
 
-ProbeWriter::ProbeWriter(const std::vector<ProbeSpec>& probes, const std::filesystem::path& out_dir, bool append)
-    : probes_(probes) {
+double surface_elevation(const Particles<2>& particles, const WendlandC2<2>& kernel,
+                         const Periodicity<2>& periodicity, double x, double dr) {
+  const double support = kernel.support();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  // The free particles within the support of the line, as (horizontal offset, y, V).
+  std::vector<Vec2> offset;
+  std::vector<double> volume;
+  double top = -std::numeric_limits<double>::infinity(), bottom = -top;
+  for (std::size_t b = 0; b < particles.size(); ++b) {
+    if (particles.kind[b] != ParticleKind::free) continue;
+    const Vec2 r = particles.position[b];
+    const double dx = periodicity.min_image(Vec2(r.x() - x, 0.0)).x();
+    if (std::abs(dx) >= support) continue;
+    offset.emplace_back(dx, r.y());
+    volume.push_back(particles.volume[b]);
+    top = std::max(top, r.y());
+    bottom = std::min(bottom, r.y());
+  }
+  if (offset.empty()) return nan;
+  const auto concentration = [&](double y) {
+    double c = 0.0;
+    for (std::size_t i = 0; i < offset.size(); ++i) {
+      const double r = std::hypot(offset[i].x(), offset[i].y() - y);
+      if (r < support) c += volume[i] * kernel.w(r);
+    }
+    return c;
+  };
+  const double step = kernel.h() / 8.0;
+  double above = top + support;  // C = 0 here
+  double below = above;
+  for (;;) {
+    below = above - step;
+    if (below < bottom - support) return nan;
+    if (concentration(below) >= 0.5) break;
+    above = below;
+  }
+  // C(above) < 1/2 <= C(below)
+  while (above - below > 1e-9 * kernel.h()) {
+    const double mid = 0.5 * (above + below);
+    (concentration(mid) >= 0.5 ? below : above) = mid;
+  }
+  return 0.5 * (above + below) - 0.5 * dr;
+}
+
+ProbeWriter::ProbeWriter(const std::vector<ProbeSpec>& probes, const std::filesystem::path& out_dir,
+                         bool append, double dr)
+    : probes_(probes), dr_(dr) {
   if (probes_.empty()) return;
   std::filesystem::create_directories(out_dir / "probes");
   for (const auto& probe : probes_) {
@@ -63,6 +109,9 @@ ProbeWriter::ProbeWriter(const std::vector<ProbeSpec>& probes, const std::filesy
           break;
         case ProbeSpec::Kind::section:
           std::fprintf(f, "time,discharge\n");
+          break;
+        case ProbeSpec::Kind::elevation:
+          std::fprintf(f, "time,x,elevation\n");
           break;
       }
     }
@@ -88,6 +137,14 @@ void ProbeWriter::write(const UsawDiscretisation2D& disc, double time) {
     const auto& probe = probes_[i];
     std::FILE* f = files_[i];
     const bool pressure = probe.field == "pressure";
+    if (probe.kind == ProbeSpec::Kind::elevation) {
+      for (const double x : probe.x) {
+        const double eta = surface_elevation(disc.particles, disc.kernel, disc.periodicity, x, dr_);
+        std::fprintf(f, "%.17g,%.17g,%.17g\n", time, x, eta);
+      }
+      std::fflush(f);
+      continue;
+    }
     if (probe.kind == ProbeSpec::Kind::point) {
       if (pressure) {
         std::fprintf(f, "%.17g,%.17g\n", time, shepard_pressure(disc, probe.from));

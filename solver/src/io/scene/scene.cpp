@@ -198,6 +198,28 @@ class TableReader {
     return out;
   }
 
+  // An array of finite numbers (integers accepted).
+  std::vector<double> numbers(const std::string& key) {
+    ask(key);
+    const toml::array* array = table_.get_as<toml::array>(key);
+    if (!array) fail(key, table_.contains(key) ? "must be an array of numbers" : "is missing");
+    std::vector<double> out;
+    for (std::size_t i = 0; i < array->size(); ++i) {
+      const toml::node& node = *array->get(i);
+      std::optional<double> v = node.value_exact<double>();
+      if (!v) {
+        if (auto n = node.value_exact<int64_t>()) v = static_cast<double>(*n);
+      }
+      if (!v)
+        fail(key, "must be an array of numbers, got " + describe(node) + " at [" +
+                      std::to_string(i) + "]");
+      if (!std::isfinite(*v))
+        fail(key + "[" + std::to_string(i) + "]", "= " + format_number(*v) + " must be finite");
+      out.push_back(*v);
+    }
+    return out;
+  }
+
   double non_negative(const std::string& key, double fallback) {
     const double x = number(key, fallback);
     if (!(x >= 0.0) || !std::isfinite(x)) fail(key, "= " + format_number(x) + " must be a number >= 0");
@@ -627,11 +649,22 @@ FlowSpec read_flow(toml::table& root, TableReader& top, const std::string& file)
                              "\" is the name of another probe (each writes probes/<name>.csv)");
       }
       const std::string kind = r.string("kind", "point");
-      probe.field = r.string("field", "pressure");
-      if (probe.field != "pressure" && probe.field != "velocity") {
-        r.fail("field", "= \"" + probe.field + "\" (known: pressure, velocity)");
+      if (kind == "elevation") {
+        // the free surface's elevation: no field to choose
+        r.forbid("field", "is not read by kind = \"elevation\" (it measures the free surface)");
+      } else {
+        probe.field = r.string("field", "pressure");
+        if (probe.field != "pressure" && probe.field != "velocity") {
+          r.fail("field", "= \"" + probe.field + "\" (known: pressure, velocity)");
+        }
       }
-      if (kind == "point") {
+      if (kind == "elevation") {
+        probe.kind = ProbeSpec::Kind::elevation;
+        probe.x = r.numbers("x");
+        if (probe.x.empty()) r.fail("x", "must list at least one gauge position");
+        if (probe.x.size() > 100000)
+          r.fail("x", "lists " + std::to_string(probe.x.size()) + " gauges (at most 100000)");
+      } else if (kind == "point") {
         probe.kind = ProbeSpec::Kind::point;
         probe.from = r.point("at");
       } else if (kind == "line" || kind == "section") {
@@ -641,7 +674,7 @@ FlowSpec read_flow(toml::table& root, TableReader& top, const std::string& file)
         if ((probe.to - probe.from).norm() <= 0.0) r.fail("to", "must differ from 'from'");
         probe.n_points = static_cast<int>(r.integer_in("n_points", 21, 2, 100000));
       } else {
-        r.fail("kind", "= \"" + kind + "\" (known: point, line, section)");
+        r.fail("kind", "= \"" + kind + "\" (known: point, line, section, elevation)");
       }
       r.finish();
       flow.probes.push_back(probe);
@@ -782,6 +815,17 @@ void check_scale(const Scene& scene, const std::string& file) {
   if (scene.flow) {
     for (std::size_t i = 0; i < scene.flow->probes.size(); ++i) {
       const auto& probe = scene.flow->probes[i];
+      if (probe.kind == ProbeSpec::Kind::elevation) {
+        for (std::size_t j = 0; j < probe.x.size(); ++j) {
+          if (probe.x[j] < lo.x() || probe.x[j] > hi.x()) {
+            throw InputError(file + ": key 'probe." + std::to_string(i) + ".x[" +
+                             std::to_string(j) + "]' = " + format_number(probe.x[j]) +
+                             " lies outside the boundaries' box " + box +
+                             ": the gauge would report NaN");
+          }
+        }
+        continue;
+      }
       const bool point = probe.kind == ProbeSpec::Kind::point;
       for (const auto& [key, p] :
            {std::pair<std::string, Vec2>{point ? "at" : "from", probe.from}, {"to", probe.to}}) {
@@ -798,6 +842,8 @@ void check_scale(const Scene& scene, const std::string& file) {
     for (std::size_t i = 0; i < scene.flow->probes.size(); ++i) {
       check("probe." + std::to_string(i), scene.flow->probes[i].from);
       check("probe." + std::to_string(i), scene.flow->probes[i].to);
+      for (const double x : scene.flow->probes[i].x)
+        check("probe." + std::to_string(i), Vec2(x, 0.0));
     }
   }
 }

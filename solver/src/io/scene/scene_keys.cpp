@@ -97,7 +97,8 @@ constexpr SceneKey kKeys[] = {
     {"pressure.amg_setup_reuse", "integer", "10", "[1, 1000000]", "1",
      "solves on one BoomerAMG setup before it is rebuilt (1: every solve)"},
     {"pressure.amg_refresh_ratio", "number", "2.0", ">= 1", "1",
-     "BoomerAMG setup rebuilt when a solve takes this many times the iterations of its first solve"},
+     "BoomerAMG setup rebuilt when a solve takes this many times the iterations of its first "
+     "solve"},
     {"pressure.amg_min_rows", "integer", "30000", "[1, 2000000000]", "1",
      "auto: the smallest PPE solved with BoomerAMG (Jacobi below)"},
     {"pressure.max_iterations", "integer", "5000", "[1, 1000000000]", "1",
@@ -146,15 +147,20 @@ constexpr SceneKey kKeys[] = {
     {"probe", "array of tables", "none", "", "", "probes, each writing probes/<name>.csv"},
     {"probe[].name", "string", "required", "a plain file name, unique", "",
      "the probe's file name"},
-    {"probe[].kind", "string", "\"point\"", "point, line, section", "",
-     "a point, points along a line, or the discharge through a section"},
-    {"probe[].field", "string", "\"pressure\"", "pressure, velocity", "", "the field probed"},
+    {"probe[].kind", "string", "\"point\"", "point, line, section, elevation", "",
+     "a point, points along a line, the discharge through a section, or surface-elevation gauges"},
+    {"probe[].field", "string", "\"pressure\"", "pressure, velocity; not with elevation", "",
+     "the field probed"},
     {"probe[].at", "point", "required", "inside the boundaries' box", "m", "kind = point: where"},
     {"probe[].from", "point", "required", "inside the boundaries' box", "m",
      "line, section: first end"},
     {"probe[].to", "point", "required", "inside the boundaries' box, != from", "m",
      "line, section: second end"},
     {"probe[].n_points", "integer", "21", "[2, 100000]", "1", "line, section: points along it"},
+    {"probe[].x", "array of numbers", "required", "1 to 100000, inside the boundaries' box", "m",
+     "elevation: the gauges' x; each writes the free surface's y over it (kernel-weighted: C = "
+     "1/2, "
+     "less dr/2)"},
 };
 
 std::string json_string(std::string_view text) {

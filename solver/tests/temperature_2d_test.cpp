@@ -107,6 +107,7 @@ TEST(Temperature2D, AdiabaticBoxConservesItsHeatToRoundOff) {
   const double dt = 0.1 * 4.0 * dr * dr / kKappa;
   double last = before;
   for (int step = 0; step < 20; ++step) {
+    t.set_vertex_temperatures();
     const HeatReport r = t.advance(dt);
     EXPECT_NEAR(r.wall_rate, 0.0, 1e-13 * magnitude / dt);
     last = r.content;

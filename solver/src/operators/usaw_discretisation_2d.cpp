@@ -67,8 +67,7 @@ UsawDiscretisation2D make_usaw_discretisation_2d(BoundaryMesh2D mesh, std::span<
     disc.particles.push_back(disc.mesh.vertex[v], disc.mesh.vertex_volume[v], ParticleKind::vertex,
                              static_cast<int>(v));
     // a wall vertex moves with its wall (BoundaryMesh2D::vertex_wall_velocity; zero at rest)
-    if (!disc.mesh.vertex_wall_velocity.empty())
-      disc.particles.velocity.back() = disc.mesh.vertex_wall_velocity[v];
+    disc.particles.velocity.back() = disc.mesh.vertex_wall_velocity[v];
   }
   disc.sort_by_cell();
   return disc;

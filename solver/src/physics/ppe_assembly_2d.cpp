@@ -50,10 +50,7 @@ void assemble_pressure_poisson_2d(const UsawDiscretisation2D& disc,
     // at rest, boundary_mesh_2d.hpp); (dp/dn)_s = 0 on velocity openings (eq. 19); pressure
     // openings enter the matrix below (eq. 28)
     if (mesh.segment_kind[s] == BoundaryKind::wall) {
-      const Vec2 v_wall =
-          mesh.vertex_wall_velocity.empty()
-              ? Vec2(Vec2::Zero())
-              : Vec2(0.5 * (mesh.vertex_wall_velocity[v0] + mesh.vertex_wall_velocity[v1]));
+      const Vec2 v_wall = 0.5 * (mesh.vertex_wall_velocity[v0] + mesh.vertex_wall_velocity[v1]);
       dpdn_s[s] = rho / dt * (v_s[s] - v_wall).dot(mesh.segment_normal[s]);
     } else {
       dpdn_s[s] = 0.0;

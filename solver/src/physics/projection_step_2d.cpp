@@ -182,11 +182,16 @@ void ProjectionStep2D::predict_velocity(double dt, EnergyBudget& energy) {
   energy.kinetic = predicted;
 }
 
+// dt g, or with temperature Boussinesq's dt g (1 - beta (T_a^n - T_0)) (eq. 1, fourth line).
+Vec2 ProjectionStep2D::body_force_increment(double dt, std::size_t a) const {
+  const Vec2& g = flow_.fluid.gravity;
+  return temperature_ ? Vec2(dt * temperature_->buoyancy_factor(a) * g) : Vec2(dt * g);
+}
+
 void ProjectionStep2D::predict_free_and_vertex_velocities(double dt) {
   auto& p = disc_.particles;
   const auto view = disc_.view();
   const double nu = flow_.fluid.nu;
-  const Vec2 g = flow_.fluid.gravity;
   predicted_.resize(p.size());
   viscous_increment_.assign(p.size(), Vec2::Zero());
   const auto n = static_cast<std::ptrdiff_t>(p.size());
@@ -200,19 +205,14 @@ void ProjectionStep2D::predict_free_and_vertex_velocities(double dt) {
       if (open_.is_open_vertex(a)) {
         predicted_[a] = open_.vertex_velocity(a);
       } else {
-        const Vec2 u_wall = disc_.mesh.vertex_wall_velocity[static_cast<std::size_t>(p.vertex_id[a])];
-        predicted_[a] = temperature_ ? Vec2(u_wall + dt * temperature_->buoyancy_factor(a) * g) : Vec2(u_wall + dt * g);
+        predicted_[a] = disc_.mesh.vertex_wall_velocity[static_cast<std::size_t>(p.vertex_id[a])] +
+                        body_force_increment(dt, a);
       }
       continue;
     }
     const Vec2 lap = velocity_laplacian_2d(disc_, p.velocity, a, dr_);  // eqs (12), (20), (21)
     viscous_increment_[a] = dt * nu * lap;
-    if (temperature_) {
-      // Boussinesq (eq. 1, fourth line): g (1 - beta (T_a^n - T_0))
-      predicted_[a] = p.velocity[a] + viscous_increment_[a] + dt * temperature_->buoyancy_factor(a) * g;
-    } else {
-      predicted_[a] = p.velocity[a] + viscous_increment_[a] + dt * g;
-    }
+    predicted_[a] = p.velocity[a] + viscous_increment_[a] + body_force_increment(dt, a);
   }
   if (open_.any() && flow_.pressure.inflow_neumann) {
     // A velocity-opening vertex carries the fluid's predicted velocity, as a wall vertex carries

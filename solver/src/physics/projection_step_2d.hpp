@@ -98,6 +98,7 @@ class ProjectionStep2D {
   void invert_gradient_moments();
   void predict_velocity(double dt, EnergyBudget& energy);
   void predict_free_and_vertex_velocities(double dt);
+  Vec2 body_force_increment(double dt, std::size_t a) const;
   int detect_free_surface();
   void project_pressure(double dt, std::int64_t step, StepReport& report);
   SolveReport solve_pressure(double dt, StageSeconds& seconds);

@@ -123,7 +123,6 @@ double Temperature2D::heat_content() const {
 
 HeatReport Temperature2D::advance(double dt) {
   auto& p = disc_.particles;
-  set_vertex_temperatures();
   increment_.assign(p.size(), 0.0);
   diffusion_.assign(p.size(), 0.0);
   const auto n = static_cast<std::ptrdiff_t>(p.size());

@@ -68,8 +68,9 @@ class Temperature2D {
   // The diffusion part kappa L_a{T} alone.
   double diffusion(std::size_t a) const;
 
-  // T^{n+1} = T^n + dt rate on every free particle, at the step's old positions and velocities
-  // (the vertex values first); the report's content is at those positions too, so that
+  // T^{n+1} = T^n + dt rate on every free particle, at the step's old positions and velocities,
+  // with the vertex values of set_vertex_temperatures (called first, for the positions of the
+  // step: the projection step does so before the buoyancy needs them); the report's content is at those positions too, so that
   // content^{n+1} - content^n = dt (wall_rate + source_rate) to round-off.
   HeatReport advance(double dt);
 

@@ -22,8 +22,7 @@ inline Vec2 wall_shear_2d(const UsawDiscretisation2D& disc, std::span<const Vec2
   const BoundaryKind kind = disc.mesh.segment_kind[s];
   if (kind == BoundaryKind::pressure) return Vec2::Zero();  // (du/dn)_s = 0, eq. (25)
   const double normal_distance = disc.r_a_to_segment_start(a, s).dot(disc.mesh.segment_normal[s]);
-  Vec2 u_s = disc.mesh.segment_wall_velocity.empty() ? Vec2(Vec2::Zero())
-                                                     : disc.mesh.segment_wall_velocity[s];
+  Vec2 u_s = disc.mesh.segment_wall_velocity[s];
   if (kind == BoundaryKind::velocity) {
     const auto [v0, v1] = disc.mesh.segment_vertices[s];
     u_s = 0.5 * (velocity[disc.particle_of_vertex[v0]] + velocity[disc.particle_of_vertex[v1]]);

@@ -13,7 +13,7 @@ opening (inlet), 3 pressure opening (outlet)."""
 import argparse
 from pathlib import Path
 
-from paraview.simple import (ColorBy, ExtractBlock, GetActiveViewOrCreate, GetAnimationScene,
+from paraview.simple import (ColorBy, ExtractCellsByType, GetActiveViewOrCreate, GetAnimationScene,
                              GetColorTransferFunction, GetScalarBar, Render, ResetCamera,
                              SaveScreenshot, Show, Xdmf3ReaderS)
 
@@ -33,9 +33,11 @@ def main() -> None:
 
     view = GetActiveViewOrCreate("RenderView")
     view.ViewSize = [1200, 600]
-    # block 1: the particles (the temporal collection), block 2: the boundary segments
-    particles = ExtractBlock(Input=reader, Selectors=["/Root/particles"])
-    boundary = ExtractBlock(Input=reader, Selectors=["/Root/boundary"])
+    # Each step holds the particles (poly-vertex cells) and the boundary (2-node polylines); they
+    # are told apart by cell type, which does not depend on the reader's block names.
+    # (ExtractBlock with data-assembly selectors crashed pvpython 5.11 on this reader's output.)
+    particles = ExtractCellsByType(Input=reader, CellTypes=["Polyvertex", "Vertex"])
+    boundary = ExtractCellsByType(Input=reader, CellTypes=["Polyline", "Line"])
     shown = Show(particles, view)
     shown.SetRepresentationType("Points")
     shown.PointSize = 4

@@ -71,8 +71,9 @@ def test_each_field_carries_its_unit_in_hdf5_and_in_the_index(open_run):
     h5py = pytest.importorskip("h5py")
     expected = {"position": "m", "velocity": "m/s", "pressure": "Pa", "volume": "m^2", "kind": "1", "id": "1"}
     root = ET.parse(open_run / "snapshots.xmf").getroot()
-    temporal = next(g for g in root.iter("Grid") if g.get("CollectionType") == "Temporal")
-    for grid in temporal.findall("Grid"):
+    for grid in root.iter("Grid"):
+        if grid.get("Name") != "particles":
+            continue
         for attribute in grid.findall("Attribute"):
             info = attribute.find("Information")
             assert info is not None and info.get("Name") == "units", attribute.get("Name")
@@ -106,20 +107,44 @@ def test_ids_persist_and_kinds_separate_fluid_walls_and_openings(open_run):
         assert f["segments"].shape[1] == 2
 
 
-def test_boundary_is_a_polyline_grid_beside_the_time_series(open_run):
+def test_every_step_holds_the_particles_and_the_boundary_as_a_polyline_grid(open_run):
+    # ParaView 5.11's XDMF3 readers read only the first grid of a domain: the boundary is in each
+    # step's spatial collection, not beside the time series
     root = ET.parse(open_run / "snapshots.xmf").getroot()
     domain = root.find("Domain")
-    names = [g.get("Name") for g in domain.findall("Grid")]
-    assert names == ["particles", "boundary"]
-    topology = domain.findall("Grid")[1].find("Topology")
-    assert topology.get("TopologyType") == "Polyline" and topology.get("NodesPerElement") == "2"
+    (temporal,) = domain.findall("Grid")
+    assert temporal.get("CollectionType") == "Temporal"
+    steps = temporal.findall("Grid")
+    assert len(steps) == 4
+    for step in steps:
+        assert step.get("CollectionType") == "Spatial" and step.find("Time") is not None
+        names = [g.get("Name") for g in step.findall("Grid")]
+        assert names == ["particles", "boundary"]
+        topology = step.findall("Grid")[1].find("Topology")
+        assert topology.get("TopologyType") == "Polyline" and topology.get("NodesPerElement") == "2"
 
 
-@pytest.mark.skipif(shutil.which("pvpython") is None, reason="ParaView (pvpython) not installed")
+def paraview_command():
+    """pvpython, under xvfb-run when there is no display (rendering needs an X server); None
+    where that is not possible."""
+    if shutil.which("pvpython") is None:
+        return None
+    if os.environ.get("DISPLAY"):
+        return ["pvpython"]
+    if shutil.which("xvfb-run") is None:
+        return None
+    return ["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24", "pvpython"]
+
+
+@pytest.mark.skipif(paraview_command() is None,
+                    reason="ParaView (pvpython) not installed, or no display and no xvfb-run")
 def test_paraview_opens_the_run_and_renders_pressure_at_three_times(open_run, tmp_path):
-    proc = subprocess.run(["pvpython", str(RENDER_SCRIPT), str(open_run), "--out", str(tmp_path)],
-                          capture_output=True, text=True, timeout=300)
-    assert proc.returncode == 0, proc.stderr
+    command = paraview_command() + [str(RENDER_SCRIPT), str(open_run), "--out", str(tmp_path)]
+    proc = subprocess.run(command, capture_output=True, text=True, timeout=300)
+    if proc.returncode != 0 and "bad X server connection" in proc.stderr:
+        # xvfb-run -a can hand out a display whose server is not up yet: one retry
+        proc = subprocess.run(command, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-4000:]
     assert len(list(tmp_path.glob("pressure_*.png"))) == 3
 
 

@@ -182,9 +182,11 @@ TEST_F(SnapshotWriterTest, TwoStepsGiveTwoFilesAndATemporalIndex) {
   const std::string xmf = text_of(dir_ / "snapshots.xmf");
   EXPECT_EQ(xmf.rfind("<?xml", 0), 0u);
   EXPECT_NE(xmf.find("CollectionType=\"Temporal\""), std::string::npos);
-  EXPECT_EQ(count_of(xmf, "<Grid "), 3u);
+  // the temporal collection of one spatial collection per step, each holding the particles
+  EXPECT_EQ(count_of(xmf, "<Grid "), 5u);
+  EXPECT_EQ(count_of(xmf, "CollectionType=\"Spatial\""), 2u);
   EXPECT_EQ(count_of(xmf, "GridType=\"Uniform\""), 2u);
-  EXPECT_EQ(count_of(xmf, "</Grid>"), 3u);
+  EXPECT_EQ(count_of(xmf, "</Grid>"), 5u);
   EXPECT_NE(xmf.find("<Time Value=\"0\"/>"), std::string::npos);
   EXPECT_NE(xmf.find("<Time Value=\"1.25\"/>"), std::string::npos);
   EXPECT_LT(xmf.find("<Time Value=\"0\"/>"), xmf.find("<Time Value=\"1.25\"/>"));
@@ -355,7 +357,7 @@ TEST_F(SnapshotWriterTest, UnitsAreDatasetAttributesAndIndexInformation) {
   EXPECT_EQ(count_of(text_of(dir_ / "snapshots.xmf"), "Value=\"m/s\""), 1u);
 }
 
-TEST_F(SnapshotWriterTest, BoundaryIsAPolylineGridBesideTheTimeSeries) {
+TEST_F(SnapshotWriterTest, BoundaryIsAPolylineGridInEveryStep) {
   SnapshotWriter writer(dir_);
   SnapshotWriter::Boundary b;
   b.vertex = {0.0, 0.0, 1.0, 0.0, 1.0, 1.0};
@@ -383,8 +385,12 @@ TEST_F(SnapshotWriterTest, BoundaryIsAPolylineGridBesideTheTimeSeries) {
             std::string::npos);
   EXPECT_NE(xmf.find("<Attribute Name=\"kind\" AttributeType=\"Scalar\" Center=\"Cell\">"),
             std::string::npos);
-  // outside the temporal collection: it closes before the boundary grid opens
-  EXPECT_LT(xmf.find("CollectionType=\"Temporal\""), xmf.find("Name=\"boundary\""));
+  // inside each step's spatial collection, after its particles (ParaView's XDMF3 readers read
+  // only a domain's first grid: beside the time series the boundary was not shown)
+  EXPECT_LT(xmf.find("CollectionType=\"Spatial\""), xmf.find("Name=\"particles\""));
+  EXPECT_LT(xmf.find("Name=\"particles\""), xmf.find("Name=\"boundary\""));
+  writer.write(fields_2d(2), 0.5, 10);
+  EXPECT_EQ(count_of(text_of(dir_ / "snapshots.xmf"), "<Grid Name=\"boundary\""), 2u);
   b.kind.pop_back();
   EXPECT_THROW(writer.write_boundary(b), std::invalid_argument);
 }

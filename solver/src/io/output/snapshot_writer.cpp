@@ -269,22 +269,23 @@ void write_data_item(std::ostream& out, const std::string& indent, const std::st
 constexpr const char* kBoundaryFile = "boundary.h5";
 
 // The boundary grid: segments as 2-node polylines, kind and polyline per segment.
-void write_boundary_grid(std::ostream& out, std::size_t n_vertices, std::size_t n_segments) {
-  out << "    <Grid Name=\"boundary\" GridType=\"Uniform\">\n"
-      << "      <Topology TopologyType=\"Polyline\" NumberOfElements=\"" << n_segments
+void write_boundary_grid(std::ostream& out, const std::string& indent, std::size_t n_vertices,
+                         std::size_t n_segments) {
+  out << indent << "<Grid Name=\"boundary\" GridType=\"Uniform\">\n"
+      << indent << "  <Topology TopologyType=\"Polyline\" NumberOfElements=\"" << n_segments
       << "\" NodesPerElement=\"2\">\n";
-  write_data_item(out, "        ", kBoundaryFile, "segments", n_segments, 2, true);
-  out << "      </Topology>\n"
-      << "      <Geometry GeometryType=\"XYZ\">\n";
-  write_data_item(out, "        ", kBoundaryFile, kPosition, n_vertices, 3, false);
-  out << "      </Geometry>\n";
+  write_data_item(out, indent + "    ", kBoundaryFile, "segments", n_segments, 2, true);
+  out << indent << "  </Topology>\n"
+      << indent << "  <Geometry GeometryType=\"XYZ\">\n";
+  write_data_item(out, indent + "    ", kBoundaryFile, kPosition, n_vertices, 3, false);
+  out << indent << "  </Geometry>\n";
   for (const char* name : {"kind", "polyline"}) {
-    out << "      <Attribute Name=\"" << name << "\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
-        << "        <Information Name=\"units\" Value=\"1\"/>\n";
-    write_data_item(out, "        ", kBoundaryFile, name, n_segments, 1, true);
-    out << "      </Attribute>\n";
+    out << indent << "  <Attribute Name=\"" << name << "\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
+        << indent << "    <Information Name=\"units\" Value=\"1\"/>\n";
+    write_data_item(out, indent + "    ", kBoundaryFile, name, n_segments, 1, true);
+    out << indent << "  </Attribute>\n";
   }
-  out << "    </Grid>\n";
+  out << indent << "</Grid>\n";
 }
 
 std::string index_text(const std::map<std::int64_t, SnapshotWriter::Record>& records,
@@ -293,12 +294,16 @@ std::string index_text(const std::map<std::int64_t, SnapshotWriter::Record>& rec
   out << "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
       << "<Xdmf Version=\"3.0\">\n"
       << "  <Domain>\n"
-      << "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+      << "    <Grid Name=\"snapshots\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  // Each time a spatial collection of the particles and the boundary: the XDMF3 readers of
+  // ParaView 5.11 read only the first grid of a domain, so a boundary grid beside the time series
+  // was not shown (measured with pvpython); inside each step all three readers show both.
   for (const auto& [step, record] : records) {
     const std::string& file = record.file;
     const std::size_t n = record.n_points;
-    out << "      <Grid Name=\"particles\" GridType=\"Uniform\">\n"
+    out << "      <Grid Name=\"step\" GridType=\"Collection\" CollectionType=\"Spatial\">\n"
         << "        <Time Value=\"" << exact_number(record.time) << "\"/>\n"
+        << "      <Grid Name=\"particles\" GridType=\"Uniform\">\n"
         << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n
         << "\" NodesPerElement=\"1\">\n";
     write_data_item(out, "          ", file, kConnectivity, n, 1, true);
@@ -318,9 +323,10 @@ std::string index_text(const std::map<std::int64_t, SnapshotWriter::Record>& rec
       out << "        </Attribute>\n";
     }
     out << "      </Grid>\n";
+    if (boundary) write_boundary_grid(out, "      ", boundary->first, boundary->second);
+    out << "      </Grid>\n";
   }
   out << "    </Grid>\n";
-  if (boundary) write_boundary_grid(out, boundary->first, boundary->second);
   out << "  </Domain>\n"
       << "</Xdmf>\n";
   return out.str();

@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "characteristic_outlet.hpp"
+#include "input_error.hpp"
 #include "lattice_fill_2d.hpp"
 #include "scene.hpp"
 
@@ -229,6 +231,109 @@ TEST(OpenBoundaries2D, ConstantOpeningKeepsItsPressure) {
     if (!open.is_open_vertex(a)) continue;
     EXPECT_EQ(open.vertex_pressure(a), 250.0);
   }
+}
+
+// The shallow-water outlet depth against its closed forms (characteristic_outlet.hpp): R+ = u + 2 c
+// from the fluid, u_b = c_b at a subcritical outlet, the fluid's own depth at a supercritical one.
+TEST(CharacteristicOutlet, DepthFollowsTheOutgoingInvariantToTheCriticalState) {
+  const double g = 9.81, d = 1.0, c0 = std::sqrt(g * d);
+  // Still water of depth d: R+ = 2 c0, c_b = 2 c0 / 3, h_b = 4 d / 9 (Ritter's dam-site depth).
+  EXPECT_NEAR(characteristic_outlet_depth(d, 0.0, g), 4.0 * d / 9.0, 1e-15);
+  // Any point of Ritter's rarefaction, x / t = xi in (-c0, 2 c0) (x outwards from the dam):
+  // u = 2 (c0 + xi) / 3, c = (2 c0 - xi) / 3, the same R+ = 2 c0 and so the same h_b = 4 d / 9.
+  for (const double xi : {-0.9 * c0, -0.5 * c0, -0.1 * c0}) {
+    const double u = 2.0 * (c0 + xi) / 3.0, c = (2.0 * c0 - xi) / 3.0;
+    EXPECT_NEAR(characteristic_outlet_depth(c * c / g, u, g), 4.0 * d / 9.0, 1e-14) << "xi = " << xi;
+  }
+  // A critical flow keeps its depth (the two branches meet); a supercritical one too.
+  EXPECT_NEAR(characteristic_outlet_depth(0.3, std::sqrt(g * 0.3), g), 0.3, 1e-15);
+  EXPECT_EQ(characteristic_outlet_depth(0.3, 2.0 * std::sqrt(g * 0.3), g), 0.3);
+  // Subcritical outflow at u = c / 2: c_b = (u + 2 c) / 3 = 5 c / 6, h_b = 25 h / 36.
+  EXPECT_NEAR(characteristic_outlet_depth(0.3, 0.5 * std::sqrt(g * 0.3), g), 25.0 * 0.3 / 36.0, 1e-15);
+  // An inflow: u = -c gives c_b = c / 3, h / 9; faster than -2 c, a depth of zero (never negative).
+  EXPECT_NEAR(characteristic_outlet_depth(0.3, -std::sqrt(g * 0.3), g), 0.3 / 9.0, 1e-15);
+  EXPECT_EQ(characteristic_outlet_depth(0.3, -3.0 * std::sqrt(g * 0.3), g), 0.0);
+  EXPECT_EQ(characteristic_outlet_depth(0.0, 0.0, g), 0.0);
+}
+
+TEST(OpenBoundaries2D, CharacteristicOpeningPrescribesTheHydrostaticFieldBelowTheOutletDepth) {
+  // The unit box full of still water, the opening x = 1 along g. The lattice sits at multiples of
+  // dr, without the rows on the walls y = 0 and y = 1: 9 rows, the depth H = 9 dr = 0.9 by volume.
+  // The band from dr to one kernel support (4 dr) takes the columns x = 0.9, 0.8, 0.7, 0.6 with the
+  // shares 1/2, 1, 1, 1/2: 0.27 = H x 3 dr, so h = H, u = 0, and the opening takes
+  // p = rho g (4 H / 9 - y), 0 above 4 H / 9. Then a uniform outward flow u = c / 2: h_b = 25 H / 36;
+  // inwards, u = -c / 2: c_b = c / 2, h_b = H / 4; supercritical, u = 2 c: h_b = H.
+  const Vec2 g(0.0, -9.81);
+  const double H = 0.9;
+  auto d = discretise({"boundary.1.condition=\"characteristic\""});
+  OpenBoundaries2D open(d, kRho, g, 0.1);
+  int outlet = -1;
+  for (std::size_t i = 0; i < d.mesh.polyline_name.size(); ++i) {
+    if (d.mesh.polyline_name[i] == "outlet") outlet = static_cast<int>(i);
+  }
+  ASSERT_GE(outlet, 0);
+  const double c = std::sqrt(9.81 * H);
+  const auto check = [&](double h_b, const std::string& what) {
+    // A sum of 36 weighted volumes 0.01 over 0.3 and one square root: 1e-14 of the depth.
+    EXPECT_NEAR(open.characteristic_level(outlet), h_b, 1e-13) << what;
+    const auto expected = [&](const Vec2& x) { return std::max(0.0, kRho * 9.81 * (h_b - x.y())); };
+    const double tolerance = 1e-9;  // Pa, on values of size rho g = 1e4 after the level's round-off
+    int n_wet = 0, n_dry = 0;
+    for (std::size_t a = 0; a < d.particles.size(); ++a) {
+      if (!open.is_open_vertex(a)) continue;
+      EXPECT_NEAR(open.vertex_pressure(a), expected(d.particles.position[a]), tolerance) << what;
+      (expected(d.particles.position[a]) > 0.0 ? n_wet : n_dry) += 1;
+    }
+    EXPECT_GT(n_wet, 0) << what;
+    EXPECT_GT(n_dry, 0) << what;
+    for (const int s : outlet_segments(d)) {
+      const Vec2 m = d.mesh.segment_midpoint(static_cast<std::size_t>(s));
+      EXPECT_NEAR(open.segment_pressure(s), expected(m), tolerance) << what;
+      EXPECT_NEAR(open.segment_pressure_at(s, m + Vec2(-0.05, 0.02)), expected(m + Vec2(0.0, 0.02)), tolerance) << what;
+    }
+  };
+  EXPECT_NEAR(open.characteristic_depth(outlet), H, 1e-13);
+  EXPECT_EQ(open.characteristic_speed(outlet), 0.0);
+  check(4.0 * H / 9.0, "still water");
+  // The same column on a lattice off the opening's (shifted by dr / 2 away from it: distances
+  // 0.15, 0.25, 0.35, 0.45 have the shares 1, 1, 1, 0): the same depth.
+  for (std::size_t b = 0; b < d.particles.size(); ++b) {
+    if (is_free(d, b)) d.particles.position[b].x() -= 0.05;
+  }
+  open.update_pressure_conditions(1e-3);
+  EXPECT_NEAR(open.characteristic_depth(outlet), H, 1e-13);
+  check(4.0 * H / 9.0, "still water, lattice off the opening's");
+  for (std::size_t b = 0; b < d.particles.size(); ++b) {
+    if (is_free(d, b)) d.particles.position[b].x() += 0.05;
+  }
+  const auto set_velocity = [&](double u_x) {
+    for (std::size_t b = 0; b < d.particles.size(); ++b) {
+      if (is_free(d, b)) d.particles.velocity[b] = Vec2(u_x, 0.0);
+    }
+    open.update_pressure_conditions(1e-3);
+  };
+  set_velocity(0.5 * c);  // outwards: the opening's inward normal is -x
+  EXPECT_NEAR(open.characteristic_speed(outlet), 0.5 * c, 1e-13);
+  check(25.0 * H / 36.0, "outflow at c / 2");
+  set_velocity(-0.5 * c);
+  check(0.25 * H, "inflow at c / 2");
+  set_velocity(2.0 * c);
+  check(H, "supercritical outflow");
+}
+
+TEST(OpenBoundaries2D, CharacteristicOpeningNeedsGravityAlongTheOpening) {
+  auto d = discretise({"boundary.1.condition=\"characteristic\""});
+  const auto message = [&](const Vec2& g) {
+    try {
+      const OpenBoundaries2D open(d, kRho, g, 0.1);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message(Vec2::Zero()).find("'outlet', condition = \"characteristic\" needs gravity"), std::string::npos)
+      << message(Vec2::Zero());
+  EXPECT_NE(message(Vec2(3.0, -9.0)).find("needs an opening along gravity"), std::string::npos) << message(Vec2(3.0, -9.0));
 }
 
 }  // namespace

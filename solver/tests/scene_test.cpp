@@ -159,6 +159,10 @@ TEST(Scene, NamesTheKeyAndValueOfABadPressureCondition) {
   expect_names(error({"boundary.0.condition=weir"}),
                "'boundary.0.condition' = \"weir\" is not a pressure condition");
   expect_names(error({"boundary.0.condition=3"}), "'boundary.0.condition' must be a string");
+  expect_names(error({"boundary.0.condition=characteristic", "boundary.0.level=0.5"}),
+               "'boundary.0.level' = 0.5 is a key of condition = \"hydrostatic\"");
+  expect_names(error({"boundary.0.condition=characteristic", "boundary.0.pressure=1"}),
+               "'boundary.0.pressure' = 1 is a key of condition");
   expect_names(error({"boundary.0.condition=hydrostatic"}), "'boundary.0.level' is missing");
   expect_names(error({"boundary.0.condition=hydrostatic", "boundary.0.level=nan"}),
                "'boundary.0.level' = nan must be finite");

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "characteristic_outlet.hpp"
 #include "format.hpp"
 #include "input_error.hpp"
 
@@ -65,6 +66,25 @@ OpenBoundaries2D::OpenBoundaries2D(UsawDiscretisation2D& disc, double rho, const
       throw InputError(disc_.source + ": opening '" + mesh.polyline_name[i] + "' has profile = \"solitary\", which needs gravity");
     }
   }
+  // A characteristic opening measures depths along -g across a section of the flow: it needs
+  // gravity and segments along g (a vertical section), the shallow-water picture it rests on.
+  for (std::size_t s = 0; s < mesh.n_segments(); ++s) {
+    const auto i = static_cast<std::size_t>(mesh.segment_polyline[s]);
+    if (mesh.polyline_kind[i] != BoundaryKind::pressure ||
+        mesh.polyline_opening[i].condition != OpeningSpec::PressureCondition::characteristic) {
+      continue;
+    }
+    const std::string key = disc_.source + ": boundary '" + mesh.polyline_name[i] + "', condition = \"characteristic\"";
+    if (!(gravity_.norm() > 0.0)) throw InputError(key + " needs gravity (fluid_properties.gravity is zero)");
+    const Vec2 e = (mesh.segment_end(s) - mesh.segment_start(s)).normalized();
+    if (std::abs(e.dot(gravity_.normalized())) < 1.0 - 1e-9) {
+      throw InputError(key + " needs an opening along gravity (a vertical section): the segment from " +
+                       format_point<2>(mesh.segment_start(s)) + " to " + format_point<2>(mesh.segment_end(s)) + " is not");
+    }
+  }
+  level_.assign(mesh.polyline_name.size(), 0.0);
+  measured_depth_.assign(mesh.polyline_name.size(), 0.0);
+  measured_speed_.assign(mesh.polyline_name.size(), 0.0);
   vertex_pressure_.assign(mesh.n_vertices(), 0.0);
   segment_pressure_.assign(mesh.n_segments(), 0.0);
   for (std::size_t s = 0; s < mesh.n_segments(); ++s) {
@@ -184,6 +204,9 @@ double OpenBoundaries2D::segment_pressure_at(int s, const Vec2& r) const {
   const auto& spec = spec_of_segment(s);
   using Condition = OpeningSpec::PressureCondition;
   if (spec.condition == Condition::hydrostatic) return hydrostatic_pressure(r, spec.level);
+  if (spec.condition == Condition::characteristic) {
+    return hydrostatic_pressure(r, level_[static_cast<std::size_t>(mesh.segment_polyline[static_cast<std::size_t>(s)])]);
+  }
   if (spec.condition != Condition::bernoulli) return segment_pressure_[static_cast<std::size_t>(s)];
   const auto [v0, v1] = mesh.segment_vertices[static_cast<std::size_t>(s)];
   const bool open0 = mesh.vertex_kind[static_cast<std::size_t>(v0)] != BoundaryKind::wall;
@@ -210,9 +233,57 @@ double OpenBoundaries2D::hydrostatic_pressure(const Vec2& x, double level) const
   return std::max(0.0, rho_ * (gravity_.norm() * level + gravity_.dot(x)));
 }
 
+void OpenBoundaries2D::measure_characteristic_levels() {
+  const auto& mesh = disc_.mesh;
+  const auto& p = disc_.particles;
+  const auto is_characteristic = [&](std::size_t i) {
+    return mesh.polyline_kind[i] == BoundaryKind::pressure &&
+           mesh.polyline_opening[i].condition == OpeningSpec::PressureCondition::characteristic;
+  };
+  bool any = false;
+  for (std::size_t i = 0; i < mesh.polyline_name.size(); ++i) any = any || is_characteristic(i);
+  if (!any) return;
+  // The band dr <= distance <= L, L the kernel support, and each free particle as the cell of
+  // width dr about it (along the normal): its weight is the cell's share inside the band. The band
+  // starts at dr, not 0: a lattice whose particles sit at multiples of dr from the opening (the
+  // opening's own row removed) leaves its first half cell empty, and volume / L over 0 <= distance
+  // < L then read 3/4 of a still column's depth at h/dr = 2; from dr on, both a lattice on and off
+  // the opening give the depth exactly, and the weight is continuous as particles move.
+  const double band_from = dr_, band_to = disc_.kernel.support(), width = band_to - band_from;
+  std::vector<double> volume(mesh.polyline_name.size(), 0.0), flux(mesh.polyline_name.size(), 0.0);
+  for (std::size_t b = 0; b < p.size(); ++b) {
+    if (!is_free(p, b)) continue;
+    // Each particle counts once per opening: for the first of its segments whose extent it faces
+    // (foot parameter in [0, 1]) within reach of the band.
+    int counted = -1;
+    for (std::size_t s = 0; s < mesh.n_segments(); ++s) {
+      const int i = mesh.segment_polyline[s];
+      if (i == counted || !is_characteristic(static_cast<std::size_t>(i))) continue;
+      const Vec2 p0 = mesh.segment_start(s), e = mesh.segment_end(s) - p0;
+      const Vec2 r = disc_.periodicity.min_image(p.position[b] - p0);
+      const double t = r.dot(e) / e.squaredNorm();
+      const double distance = r.dot(mesh.segment_normal[s]);  // along the inward normal
+      if (t < 0.0 || t > 1.0) continue;
+      const double share = (std::min(distance + 0.5 * dr_, band_to) - std::max(distance - 0.5 * dr_, band_from)) / dr_;
+      if (!(share > 0.0)) continue;
+      volume[static_cast<std::size_t>(i)] += share * p.volume[b];
+      flux[static_cast<std::size_t>(i)] -= share * p.volume[b] * p.velocity[b].dot(mesh.segment_normal[s]);  // outward
+      counted = i;
+    }
+  }
+  const double g = gravity_.norm();
+  for (std::size_t i = 0; i < mesh.polyline_name.size(); ++i) {
+    if (!is_characteristic(i)) continue;
+    measured_depth_[i] = volume[i] / width;
+    measured_speed_[i] = volume[i] > 0.0 ? flux[i] / volume[i] : 0.0;
+    level_[i] = bed_level_[i] + characteristic_outlet_depth(measured_depth_[i], measured_speed_[i], g);
+  }
+}
+
 void OpenBoundaries2D::evaluate_pressure_conditions() {
   using Condition = OpeningSpec::PressureCondition;
   const auto& mesh = disc_.mesh;
+  measure_characteristic_levels();
   for (std::size_t v = 0; v < mesh.n_vertices(); ++v) {
     if (mesh.vertex_kind[v] != BoundaryKind::pressure) continue;
     const auto& spec = mesh.polyline_opening[static_cast<std::size_t>(mesh.vertex_polyline[v])];
@@ -223,6 +294,9 @@ void OpenBoundaries2D::evaluate_pressure_conditions() {
         break;
       case Condition::hydrostatic:
         p_v = hydrostatic_pressure(mesh.vertex[v], spec.level);
+        break;
+      case Condition::characteristic:
+        p_v = hydrostatic_pressure(mesh.vertex[v], level_[static_cast<std::size_t>(mesh.vertex_polyline[v])]);
         break;
       case Condition::bernoulli:
         p_v = -0.5 * rho_ *
@@ -248,6 +322,9 @@ void OpenBoundaries2D::evaluate_pressure_conditions() {
         // the prescribed field where the segment term of eq. (28) acts (the mean of the vertices
         // except on the segment the level cuts, and at a wall vertex, whose p is the PPE's)
         segment_pressure_[s] = hydrostatic_pressure(mesh.segment_midpoint(s), spec.level);
+        break;
+      case Condition::characteristic:
+        segment_pressure_[s] = hydrostatic_pressure(mesh.segment_midpoint(s), level_[static_cast<std::size_t>(mesh.segment_polyline[s])]);
         break;
       case Condition::bernoulli: {
         // The mean of its open vertices' p_v: a wall vertex at the end of the opening has no

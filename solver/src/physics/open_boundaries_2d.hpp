@@ -10,7 +10,10 @@
 //     opening's condition (section 5.4, OpeningSpec): constant; hydrostatic, evaluated at the
 //     vertex and at the segment midpoint; Bernoulli p_v = -rho |u_v|^2 / 2 (section 7.1), p_s the
 //     mean of the segment's open vertices; Orlanski (eqs 23-24), p_s a state advanced once per step
-//     and p_v the mean of its two segments.
+//     and p_v the mean of its two segments; characteristic (issue 13, characteristic_outlet.hpp),
+//     the hydrostatic field below the level bed + h_b, h_b the shallow-water outlet depth from the
+//     depth and the depth-mean outward velocity of the free particles between dr and one kernel
+//     support from the opening, measured from the state at n once per step like the Bernoulli p_v.
 // Eq. (24) as printed, p_s - (C dt / alpha_s) sum V_b (p_b - p_s) / dr_sb w_sb, moves p_s away from
 // the fluid's pressure: with the inward n_s of the paper the sum is +dp/dn, and eq. (23) radiates
 // outgoing waves only with the outward normal, dp/dt = C dp/dn_in. The update here has that sign,
@@ -61,6 +64,12 @@ class OpenBoundaries2D {
   // particle off the midpoint of a vertical hydrostatic opening read the pressure difference along
   // the opening as a normal gradient (still water next to it reached 0.6 m/s within 0.5 s).
   double segment_pressure_at(int s, const Vec2& r) const;
+  // A characteristic opening's prescribed free-surface elevation along -g (bed + h_b), and the
+  // depth h and depth-mean outward velocity u of the fluid beside it that h_b was taken from, as
+  // of the last update_pressure_conditions (or the construction). polyline: its mesh index.
+  double characteristic_level(int polyline) const { return level_.at(static_cast<std::size_t>(polyline)); }
+  double characteristic_depth(int polyline) const { return measured_depth_.at(static_cast<std::size_t>(polyline)); }
+  double characteristic_speed(int polyline) const { return measured_speed_.at(static_cast<std::size_t>(polyline)); }
 
   // Open vertices without fluid beside them (mesh vertex indices), set by the projection step
   // each step with the wetness of the wall's dry vertices: they take in no flux (eq. 15 would
@@ -109,6 +118,11 @@ class OpenBoundaries2D {
   void advance_orlanski(double dt);  // eq. (24), first line
   // p_v of every pressure vertex, then p_s of the segments that follow their vertices (Bernoulli).
   void evaluate_pressure_conditions();
+  // The free-surface elevation of every characteristic opening (level_) from the free particles
+  // beside it: h = (their volume within the band dr <= distance <= L, L the kernel support, each
+  // particle as a cell dr wide along the normal) / (L - dr), u their mean velocity along the
+  // outward normal, weighted alike.
+  void measure_characteristic_levels();
 
   UsawDiscretisation2D& disc_;
   double rho_, dr_;
@@ -119,6 +133,9 @@ class OpenBoundaries2D {
   std::vector<OpeningLedger> ledger_;
   std::vector<int> ledger_of_polyline_;
   std::vector<double> parabolic_scale_;  // per polyline
+  // per polyline: the free-surface elevation a characteristic opening prescribes (bed + h_b), and
+  // the depth and outward velocity it was measured from (characteristic_outlet.hpp)
+  std::vector<double> level_, measured_depth_, measured_speed_;
   // Pressure openings: p_v per mesh vertex and p_s per segment (the Orlanski state on radiative
   // segments), as the PPE takes them.
   std::vector<double> vertex_pressure_, segment_pressure_;

@@ -30,8 +30,12 @@ struct OpeningSpec {
   //   constant:    p = pressure;
   //   hydrostatic: p = max(0, rho |g| (level - z)), z = x . (-g / |g|) the elevation along -g;
   //   bernoulli:   p_v = -rho |u_v|^2 / 2 with u_v the Shepard velocity of eq. (26) (section 7.1);
-  //   radiative:   Orlanski (eqs 23-24) at the celerity C, p_s starting from pressure.
-  enum class PressureCondition { constant, hydrostatic, bernoulli, radiative };
+  //   radiative:   Orlanski (eqs 23-24) at the celerity C, p_s starting from pressure;
+  //   characteristic: hydrostatic below the depth h_b the shallow-water characteristics give
+  //                (characteristic_outlet.hpp), from the fluid's depth and depth-mean outward
+  //                velocity beside the opening, measured each step (issue 13; needs gravity
+  //                and an opening along g).
+  enum class PressureCondition { constant, hydrostatic, bernoulli, radiative, characteristic };
   PressureCondition condition = PressureCondition::constant;
   double pressure = 0.0;  // constant: p on the opening; radiative: the initial p_s
   double level = 0.0;     // hydrostatic: the free-surface elevation along -g, m

@@ -359,6 +359,8 @@ void read_pressure_condition(TableReader& r, OpeningSpec& opening) {
     opening.level = finite("level", std::nullopt);
   } else if (condition == "bernoulli") {
     opening.condition = Condition::bernoulli;
+  } else if (condition == "characteristic") {
+    opening.condition = Condition::characteristic;
   } else if (condition == "radiative") {
     opening.condition = Condition::radiative;
     needs("celerity", "the celerity C of eq. (23), m/s");
@@ -367,13 +369,13 @@ void read_pressure_condition(TableReader& r, OpeningSpec& opening) {
   } else {
     r.fail("condition", "= \"" + condition +
                             "\" is not a pressure condition (known: constant, hydrostatic, "
-                            "bernoulli, radiative)");
+                            "bernoulli, radiative, characteristic)");
   }
   const auto only_for = [&](const std::string& key, const std::string& owners) {
     r.forbid(key,
              "is a key of condition = " + owners + ", not of condition = \"" + condition + "\"");
   };
-  if (condition == "hydrostatic" || condition == "bernoulli") {
+  if (condition == "hydrostatic" || condition == "bernoulli" || condition == "characteristic") {
     only_for("pressure", "\"constant\" or \"radiative\"");
   }
   if (condition != "hydrostatic") only_for("level", "\"hydrostatic\"");

@@ -38,8 +38,9 @@ constexpr SceneKey kKeys[] = {
     {"boundary[].depth", "number", "required", "> 0", "m",
      "velocity opening, profile = solitary: still-water depth"},
     {"boundary[].condition", "string", "\"constant\"",
-     "constant, hydrostatic, bernoulli, radiative", "",
-     "pressure opening: the prescribed pressure (bernoulli: -rho v^2 / 2; radiative: Orlanski)"},
+     "constant, hydrostatic, bernoulli, radiative, characteristic", "",
+     "pressure opening: the prescribed pressure (bernoulli: -rho v^2 / 2; radiative: Orlanski; "
+     "characteristic: hydrostatic below the shallow-water critical depth, issue 13)"},
     {"boundary[].pressure", "number", "0.0", "finite", "Pa",
      "pressure opening, condition = constant: the pressure; radiative: the initial pressure"},
     {"boundary[].level", "number", "required", "finite", "m",

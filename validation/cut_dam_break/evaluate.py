@@ -25,7 +25,8 @@ from sluice_vv.scene import resolved  # noqa: E402
 from sluice_vv.speed_accuracy import sample  # noqa: E402
 
 TABLES = {"ladder", "outlet", "window"}
-WINDOW_KEYS = {"distance_until", "why_distance_until", "discharge_from", "why_discharge_from"}
+WINDOW_KEYS = {"distance_until", "why_distance_until", "discharge_from", "why_discharge_from", "compare_until",
+               "why_compare_until"}
 
 
 def t_plus(t, g, d):
@@ -68,10 +69,18 @@ def compare(cut_folder, ref_folder, d, window, rho, G, D):  # noqa: N803 - g and
     t_from, t_to = window["discharge_from"] / math.sqrt(G / D), ritter_dam_site_end(D, G)
     t_cut, out_cut, closure = outflow_volume(cut_folder, rho)
     judged = t_plus(times, G, D) <= window["distance_until"]
+    # issue 13: the same measures up to t+ = compare_until (the runs must reach it)
+    t_long = window["compare_until"] / math.sqrt(G / D)
+    if times[-1] < t_long - 1e-9:
+        raise ValueError(f"{cut_folder}: the run ends at t = {times[-1]:g}, before t+ = {window['compare_until']:g}")
+    long = t_plus(times, G, D) <= window["compare_until"] + 1e-9
     return {
         "times": times, "distance_mean": np.array(distance_mean), "distance_max": np.array(distance_max),
         "worst_mean": float(np.max(np.array(distance_mean)[judged])), "worst_max": float(np.max(np.array(distance_max)[judged])),
         "q_cut": mean_rate(t_cut, out_cut, t_from, t_to), "q_ref": -mean_rate(times, np.array(ref_volume), t_from, t_to),
+        "worst_mean_long": float(np.max(np.array(distance_mean)[long])),
+        "q_cut_long": mean_rate(t_cut, out_cut, t_from, t_long),
+        "q_ref_long": -mean_rate(times, np.array(ref_volume), t_from, t_long),
         "closure": closure, "t_cut": t_cut, "out_cut": out_cut, "ref_volume": np.array(ref_volume),
         "surfaces": (edges, a, b),
     }
@@ -100,7 +109,11 @@ def evaluate(case, ctx) -> CaseResult:
     q_ritter = ritter_discharge(G, D)
     until = window["distance_until"]
     distance = f"mean |h_cut - h_noncut| / d, worst for t+ <= {until:g}"
-    measured = {q: {} for q in (distance, "|Q_cut / Q_noncut - 1|", "|Q_cut / Q_Ritter - 1|", "mass ledger closure")}
+    until_long = window["compare_until"]
+    distance_long = f"mean |h_cut - h_noncut| / d, worst for t+ <= {until_long:g}"
+    discharge_long = f"|Q_cut / Q_noncut - 1| over {window['discharge_from']:g} <= t+ <= {until_long:g}"
+    measured = {q: {} for q in (distance, "|Q_cut / Q_noncut - 1|", "|Q_cut / Q_Ritter - 1|", "mass ledger closure",
+                                distance_long, discharge_long, "dr / d")}
     rows, samples = [], []
     fig, (ax_s, ax_d, ax_q) = plt.subplots(1, 3, figsize=(16, 4.5))
     for ci, c in enumerate(conditions):
@@ -108,10 +121,13 @@ def evaluate(case, ctx) -> CaseResult:
         for i, (d, cut, ref) in enumerate(zip(levels, cut_runs[c], ref_runs)):
             m = compare(cut.folder, ref.folder, d, window, rho, G, D)
             vs_ref, vs_ritter = m["q_cut"] / m["q_ref"] - 1.0, m["q_cut"] / q_ritter - 1.0
-            per_level.append((m["worst_mean"], abs(vs_ref), abs(vs_ritter), m["closure"]))
+            vs_ref_long = m["q_cut_long"] / m["q_ref_long"] - 1.0
+            per_level.append((m["worst_mean"], abs(vs_ref), abs(vs_ritter), m["closure"], m["worst_mean_long"],
+                              abs(vs_ref_long), d / D))
             label = f"{c}, dr = {d}"
             rows.append([c, d, int(cut.summary["n_particles"]), int(cut.summary["n_steps"]), m["worst_mean"], m["worst_max"],
-                         m["q_cut"] / q_ritter, m["q_ref"] / q_ritter, vs_ref, m["closure"]] + cost_cells(cut))
+                         m["q_cut"] / q_ritter, m["q_ref"] / q_ritter, vs_ref, m["worst_mean_long"], m["worst_mean_long"] * D / d,
+                         vs_ref_long, m["closure"]] + cost_cells(cut))
             samples.append(sample(cut, {"outlet": c, "dr": d}, m["worst_mean"], "free-surface distance / d"))
             tp = t_plus(m["times"], G, D)
             style = "-" if i == len(levels) - 1 else ":"
@@ -125,14 +141,14 @@ def evaluate(case, ctx) -> CaseResult:
             if i == len(levels) - 1:
                 edges, a, b = m["surfaces"]
                 centres = 0.5 * (edges[1:] + edges[:-1])
-                for k, target in enumerate((0.5, 1.0, 1.5, 2.0)):
+                for k, target in enumerate((0.5, 1.0, 2.0, 4.0)):
                     j = int(np.argmin(np.abs(tp - target)))
                     ax_s.plot(centres, surface_height(a[j][1], edges, d) / D, color=f"C{ci}", lw=0.8,
                               label=f"cut, {c}" if k == 0 else None)
                     if ci == 0:
                         xb = b[j][1]
                         ax_s.plot(centres, surface_height(xb[xb[:, 0] >= 0], edges, d) / D, color="k", ls="--", lw=0.8,
-                                  label="non-cut, t+ = 0.5, 1, 1.5, 2" if k == 0 else None)
+                                  label="non-cut, t+ = 0.5, 1, 2, 4" if k == 0 else None)
         for quantity, values in zip(measured, zip(*per_level)):
             measured[quantity][c] = Ladder(levels, values)
     ax_s.axhline(4.0 / 9.0, color="k", lw=0.6, ls=":", label="Ritter's dam-site depth 4d/9")
@@ -140,6 +156,7 @@ def evaluate(case, ctx) -> CaseResult:
     ax_s.set_ylabel("free surface h / d")
     ax_s.legend(fontsize=7)
     ax_d.axvline(until, color="k", lw=0.6)
+    ax_d.axvline(until_long, color="k", lw=0.6, ls="--")
     ax_d.set_xlabel("t+ = t sqrt(g / d)")
     ax_d.set_ylabel("mean |h_cut - h_noncut| / d over 0 < x < d")
     ax_d.legend(fontsize=7)
@@ -158,7 +175,9 @@ def evaluate(case, ctx) -> CaseResult:
     table = Table(f"levels (distances: worst over t+ <= {until:g}; discharges: mean over {window['discharge_from']:g} <= t+ <= "
                   f"{t_end:.2f}, where Ritter holds at the dam site)",
                   ["outlet", "dr", "particles", "steps", "worst mean distance / d", "worst max distance / d", "Q_cut / Q_Ritter",
-                   "Q_noncut / Q_Ritter", "Q_cut / Q_noncut - 1", "ledger closure"] + COST_COLUMNS, rows)
+                   "Q_noncut / Q_Ritter", "Q_cut / Q_noncut - 1", f"worst mean distance / d, t+ <= {until_long:g}",
+                   "the same / dr", f"Q_cut / Q_noncut - 1, {window['discharge_from']:g} <= t+ <= {until_long:g}",
+                   "ledger closure"] + COST_COLUMNS, rows)
     runs = ref_runs + [r for rs in cut_runs.values() for r in rs]
     return CaseResult(name, case.kind, case.claim, [],
                       [Figure("free surfaces (cut in colour, non-cut dashed), their distance, dam-site discharge", fig_path)],

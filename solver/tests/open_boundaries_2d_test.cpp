@@ -256,6 +256,30 @@ TEST(CharacteristicOutlet, DepthFollowsTheOutgoingInvariantToTheCriticalState) {
   EXPECT_EQ(characteristic_outlet_depth(0.0, 0.0, g), 0.0);
 }
 
+// Into still water of depth d_r beyond the opening: R- = -2 c_r comes in (characteristic_outlet.hpp).
+TEST(CharacteristicOutlet, IntoStillWaterTheOutletPassesALongWaveWithItsOwnHeight) {
+  const double g = 9.81, d = 0.5, c0 = std::sqrt(g * d);
+  // still water at the reservoir's depth stays: h_b = d exactly
+  EXPECT_NEAR(characteristic_outlet_depth(d, 0.0, g, d), d, 1e-15);
+  // a shallower or deeper still state relaxes towards the reservoir: c_b = (2 c + 2 c_r) / 4
+  for (const double h : {0.4, 0.6}) {
+    const double c_b = 0.5 * (std::sqrt(g * h) + c0);
+    EXPECT_NEAR(characteristic_outlet_depth(h, 0.0, g, d), c_b * c_b / g, 1e-15) << "h = " << h;
+  }
+  // A simple wave running out (the outgoing family of shallow water: R- = -2 c0 in the fluid too,
+  // so u = 2 (c - c0)): the opening imposes the wave's own depth, at every height, exactly
+  for (const double eta : {0.01, 0.05, 0.15, 0.3}) {
+    const double h = d + eta, u = 2.0 * (std::sqrt(g * h) - c0);
+    EXPECT_NEAR(characteristic_outlet_depth(h, u, g, d), h, 1e-14) << "eta = " << eta;
+  }
+  // R+ above 6 c_r: the reservoir cannot hold the flow back, the critical state as into a dry bed
+  const double h = 9.0 * d, u = 0.5 * std::sqrt(g * h);
+  ASSERT_GT(u + 2.0 * std::sqrt(g * h), 6.0 * c0);
+  EXPECT_EQ(characteristic_outlet_depth(h, u, g, d), characteristic_outlet_depth(h, u, g));
+  // d_r = 0 is the dry bed, bit for bit
+  EXPECT_EQ(characteristic_outlet_depth(d, 0.1, g, 0.0), characteristic_outlet_depth(d, 0.1, g));
+}
+
 TEST(OpenBoundaries2D, CharacteristicOpeningPrescribesTheHydrostaticFieldBelowTheOutletDepth) {
   // The unit box full of still water, the opening x = 1 along g. The lattice sits at multiples of
   // dr, without the rows on the walls y = 0 and y = 1: 9 rows, the depth H = 9 dr = 0.9 by volume.

@@ -201,6 +201,8 @@ std::vector<std::string> scenes_setting_every_key() {
                  "profile = \"solitary\"\namplitude = 0.1\ndepth = 0.5"),
       open_scene("condition = \"radiative\"\ncelerity = 1.0\npressure = 0.0",
                  "profile = \"parabolic\"\nspeed = 1.0"),
+      open_scene("condition = \"characteristic\"\ndownstream_depth = 0.5",
+                 "profile = \"parabolic\"\nspeed = 1.0"),
       kCommon + kPeriodic +
           "[operator_check]\nfield = \"linear\"\ngradient = [1.0, 2.0]\nconstant = 0.5\n",
       kCommon + kPeriodic +

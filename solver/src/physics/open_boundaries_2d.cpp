@@ -276,7 +276,8 @@ void OpenBoundaries2D::measure_characteristic_levels() {
     if (!is_characteristic(i)) continue;
     measured_depth_[i] = volume[i] / width;
     measured_speed_[i] = volume[i] > 0.0 ? flux[i] / volume[i] : 0.0;
-    level_[i] = bed_level_[i] + characteristic_outlet_depth(measured_depth_[i], measured_speed_[i], g);
+    level_[i] = bed_level_[i] + characteristic_outlet_depth(measured_depth_[i], measured_speed_[i], g,
+                                                            mesh.polyline_opening[i].downstream_depth);
   }
 }
 

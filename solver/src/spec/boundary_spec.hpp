@@ -40,6 +40,7 @@ struct OpeningSpec {
   double pressure = 0.0;  // constant: p on the opening; radiative: the initial p_s
   double level = 0.0;     // hydrostatic: the free-surface elevation along -g, m
   double celerity = 0.0;  // radiative: C of eq. (23), m/s
+  double downstream_depth = 0.0;  // characteristic: still water beyond the opening, m (0: dry)
 
   double speed_at(double t) const {
     if (speed_table.empty()) return speed;

@@ -361,6 +361,7 @@ void read_pressure_condition(TableReader& r, OpeningSpec& opening) {
     opening.condition = Condition::bernoulli;
   } else if (condition == "characteristic") {
     opening.condition = Condition::characteristic;
+    opening.downstream_depth = r.non_negative("downstream_depth", 0.0);
   } else if (condition == "radiative") {
     opening.condition = Condition::radiative;
     needs("celerity", "the celerity C of eq. (23), m/s");
@@ -380,6 +381,7 @@ void read_pressure_condition(TableReader& r, OpeningSpec& opening) {
   }
   if (condition != "hydrostatic") only_for("level", "\"hydrostatic\"");
   if (condition != "radiative") only_for("celerity", "\"radiative\"");
+  if (condition != "characteristic") only_for("downstream_depth", "\"characteristic\"");
 }
 
 PolylineSpec read_boundary(toml::table& t, const std::string& path, const std::string& file) {

@@ -47,6 +47,9 @@ constexpr SceneKey kKeys[] = {
      "pressure opening, condition = hydrostatic: free-surface elevation along -g"},
     {"boundary[].celerity", "number", "required", "> 0", "m/s",
      "pressure opening, condition = radiative: celerity C of eq. (23)"},
+    {"boundary[].downstream_depth", "number", "0.0", ">= 0", "m",
+     "pressure opening, condition = characteristic: still water beyond the opening (a flume that "
+     "goes on; its invariant -2 sqrt(g d) comes in); 0: a free overfall or a dry bed (critical)"},
     {"boundary[].velocity", "point", "[0.0, 0.0]", "finite; along every edge", "m/s",
      "wall: the velocity of a wall sliding along itself (a lid, a plate), in the no-slip terms"},
     {"boundary[].temperature", "number", "none", "finite; not on a pressure opening", "K",

@@ -139,6 +139,43 @@ TEST(Temperature2D, FluxWallGivesTheFluidItsFluxTimesItsLengthAndTheBalanceClose
 }
 
 // eq. (4): G = beta K_T grad T . g, negative where T rises against gravity (stable).
+// A Dirichlet wall holds T_w at both its end vertices, whichever polyline owns them. An open
+// polyline owns its first vertex; its last is the next polyline's first, so in a cavity of four
+// walls (fluid on the left of each) the hot wall's lower corner belongs to the adiabatic bottom and
+// the cold wall's upper corner to the top. Those two used to take the no-exchange mean of the fluid
+// (the bottom-left one about 0.5 here instead of 1), which lowered the wall gradient of the last
+// segment, where the heat flux of a heated cavity is largest. Where two Dirichlet walls meet, the
+// corner takes the mean of their values.
+TEST(Temperature2D, DirichletWallHoldsBothItsEndVerticesWhoeverOwnsThem) {
+  const double dr = 0.1;
+  const std::vector<PolylineSpec> walls = {line("hot", {{0, 1}, {0, 0}}, false, {1.0, std::nullopt}),
+                                           line("bottom", {{0, 0}, {1, 0}}, false),
+                                           line("cold", {{1, 0}, {1, 1}}, false, {0.0, std::nullopt}),
+                                           line("top", {{1, 1}, {0, 1}}, false, {3.0, std::nullopt})};
+  auto mesh = build_boundary_mesh_2d(walls, dr, "t");
+  const std::vector<FluidRegionSpec> air = {{"air", {{0, 0}, {1, 0}, {1, 1}, {0, 1}}}};
+  const auto fluid = fill_fluid_2d(air, mesh, dr, LatticeOptions{}, "t");
+  auto d = make_usaw_discretisation_2d(std::move(mesh), fluid, dr, 2.0 * dr, "t");
+  TemperatureSpec s = spec();
+  s.initial = 0.5;
+  Temperature2D warm(d, s, {{1.0, std::nullopt}, {}, {0.0, std::nullopt}, {3.0, std::nullopt}}, dr);
+  warm.initialise();
+  const auto& p = d.particles;
+  int corners = 0;
+  for (std::size_t a = 0; a < p.size(); ++a) {
+    if (p.kind[a] == ParticleKind::free) continue;
+    const Vec2 x = p.position[a];
+    const auto at = [&](double cx, double cy) { return (x - Vec2(cx, cy)).norm() < 1e-9; };
+    if (at(0, 0)) EXPECT_EQ(p.temperature[a], 1.0) << "hot wall's lower end, owned by the adiabatic bottom";
+    if (at(1, 0)) EXPECT_EQ(p.temperature[a], 0.0) << "cold wall's lower end";
+    if (at(1, 1)) EXPECT_EQ(p.temperature[a], 1.5) << "cold (0) meets top (3): the mean";
+    if (at(0, 1)) EXPECT_EQ(p.temperature[a], 2.0) << "top (3) meets hot (1): the mean";
+    corners += at(0, 0) + at(1, 0) + at(1, 1) + at(0, 1);
+    if (!at(0, 0) && !at(1, 0) && std::abs(x.y()) < 1e-9) EXPECT_NEAR(p.temperature[a], 0.5, 1e-12) << "bottom: the fluid's mean";
+  }
+  EXPECT_EQ(corners, 4);
+}
+
 TEST(Temperature2D, BuoyancyProductionOfEquationFour) {
   EXPECT_DOUBLE_EQ(buoyancy_production(2e-4, 0.5, Vec2(0.0, 3.0), Vec2(0.0, -9.81)), 2e-4 * 0.5 * 3.0 * -9.81);
   EXPECT_LT(buoyancy_production(2e-4, 0.5, Vec2(0.0, 3.0), Vec2(0.0, -9.81)), 0.0);   // stable

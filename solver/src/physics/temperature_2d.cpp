@@ -22,9 +22,23 @@ Temperature2D::Temperature2D(UsawDiscretisation2D& disc, const TemperatureSpec& 
     if (kind == BoundaryKind::velocity) {
       vertex_fixed_[v] = 1;
       vertex_value_[v] = thermal_[i].temperature.value_or(spec_.initial);
-    } else if (kind == BoundaryKind::wall && thermal_[i].temperature) {
+      continue;
+    }
+    // A Dirichlet wall holds T_w at both its ends: a polyline owns only its first vertex, its last
+    // is the next polyline's (an adiabatic wall's, say), whose no-exchange mean lowered the
+    // gradient of the wall's last segment. Between two Dirichlet walls: the mean of their values.
+    int n_dirichlet = 0;
+    double sum = 0.0;
+    for (const int s : mesh.vertex_segments[v]) {
+      if (s < 0 || mesh.segment_kind[static_cast<std::size_t>(s)] != BoundaryKind::wall) continue;
+      const auto& imposed = thermal_[static_cast<std::size_t>(mesh.segment_polyline[static_cast<std::size_t>(s)])].temperature;
+      if (!imposed) continue;
+      ++n_dirichlet;
+      sum += *imposed;
+    }
+    if (n_dirichlet > 0) {
       vertex_fixed_[v] = 1;
-      vertex_value_[v] = *thermal_[i].temperature;
+      vertex_value_[v] = sum / n_dirichlet;
     }
   }
   segment_condition_.assign(mesh.n_segments(), SegmentCondition::flux);

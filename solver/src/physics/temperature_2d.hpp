@@ -3,7 +3,9 @@
 // with L the USAW Laplacian of eq. (12) (B = 1, kappa outside) and G the scene's mean gradient
 // (TemperatureSpec). Explicit in time; its limit dt <= viscous h^2 / kappa is in the time-step rule
 // beside the viscous one (ProjectionStep2D::allowed_dt). The wall terms mirror the viscous ones:
-//   Dirichlet wall (boundary.temperature = T_w): the vertex particles hold T_w and the boundary term
+//   Dirichlet wall (boundary.temperature = T_w): the vertex particles hold T_w (both its end
+//     vertices too, whichever polyline owns them; where two Dirichlet walls meet, the mean of their
+//     values; an inlet's own vertices keep the inflow temperature) and the boundary term
 //     of eq. (12) takes (dT/dn)_as = (T_a - T_s) / dr_as with dr_as = max(r_as . n_s, dr) (eq. 21,
 //     as the wall shear of eq. 20);
 //   Neumann wall (boundary.heat_flux = q, the flux into the fluid over rho c_p):

@@ -86,6 +86,11 @@ def measure(run, dr: float, nu: float, frame: ChannelFrame) -> dict:
     layer = H / dr  # particles in one cross-section layer
     ledger = read_rows(run.folder / "mass_ledger.csv")
     initial_mass = float(ledger[0]["initial_mass"])
+    # The channel as a fixed control volume: its area less the wall vertices' half cells (dr / 2
+    # along both walls of length L), against the fluid mass at every step of the whole run.
+    area = L * H - 2.0 * L * 0.5 * dr
+    mass = np.array([float(r["fluid_mass"]) for r in ledger])
+    mass_error = mass / (RHO * area) - 1.0
     q = np.mean(discharges, axis=0)
     return {
         "slope": float(np.mean(slopes)), "slope_error": float(np.mean(slopes) / exact_slope - 1.0),
@@ -95,6 +100,8 @@ def measure(run, dr: float, nu: float, frame: ChannelFrame) -> dict:
         "count_fluctuation": count_fluctuation(count[window]) / layer,
         "count_drift": count_drift(t[window], count[window]) / layer,
         "ledger_closure": max(abs(float(r["closure"])) for r in ledger) / initial_mass,
+        "mass_error": float(mass_error[np.argmax(np.abs(mass_error))]),
+        "mass_t": np.array([float(r["time"]) for r in ledger]), "mass_series": mass_error,
         "s_probe": s_probe, "mean_p": mean_p, "exact_slope": exact_slope, "profile_sample": slices,
         "t": t, "count": count, "U": U, "H": H, "L": L,
     }
@@ -130,10 +137,11 @@ def evaluate(case, ctx) -> CaseResult:
         return CaseResult(name, case.kind, case.claim, [failed(name, "runs", bad[0].cause)])
 
     measured = {q: {} for q in ("pressure slope error", "profile", "discharge error", "particle count fluctuation (layers)",
-                                "particle count drift (layers)", "mass ledger closure", "dr / H")}
+                                "particle count drift (layers)", "mass ledger closure", "channel mass error", "dr / H")}
     rows, samples = [], []
-    fig, axes = plt.subplots(2, 2, figsize=(12, 8))
-    ax_p, ax_u, ax_n, ax_e = axes.ravel()
+    fig, axes = plt.subplots(2, 3, figsize=(18, 8))
+    ax_p, ax_u, ax_m, ax_n, ax_e, spare = axes.ravel()
+    spare.axis("off")
     for suffix, nu, frame, levels, runs in groups:
         m = [measure(r, d, nu, frame) for r, d in zip(runs, levels)]
         finest = m[-1]
@@ -145,18 +153,20 @@ def evaluate(case, ctx) -> CaseResult:
                                  ("particle count fluctuation (layers)", [x["count_fluctuation"] for x in m]),
                                  ("particle count drift (layers)", [abs(x["count_drift"]) for x in m]),
                                  ("mass ledger closure", [x["ledger_closure"] for x in m]),
+                                 ("channel mass error", [abs(x["mass_error"]) for x in m]),
                                  ("dr / H", [d / x["H"] for d, x in zip(levels, m)])):
             measured[quantity][label] = Ladder(levels, values)
         for d, r, x in zip(levels, runs, m):
             rows.append([label, d, int(r.summary["n_particles"]), int(r.summary["n_steps"]), x["slope"],
                          x["slope_error"], x["slope_scatter"], x["profile_error"], x["discharge_error"],
-                         x["count_fluctuation"], x["count_drift"], x["ledger_closure"]] + cost_cells(r))
+                         x["count_fluctuation"], x["count_drift"], x["ledger_closure"], x["mass_error"]] + cost_cells(r))
             samples.append(sample(r, {"case": label, "dr": d}, abs(x["slope_error"]), "pressure slope rel. error"))
         ax_p.plot(finest["s_probe"], finest["mean_p"] / abs(finest["exact_slope"] * L), label=f"{label}, dr = {levels[-1]}")
         n, u_s = finest["profile_sample"]
         ax_u.plot(u_s / U, n / H, ".", ms=2, label=f"{label}, dr = {levels[-1]}")
         for d, x in zip(levels, m):
             ax_n.plot(x["t"], (x["count"] - x["count"][-1]) / (H / d), lw=0.8, label=f"{label}, dr = {d}")
+            ax_m.plot(x["mass_t"], x["mass_series"] / (d / H), lw=0.8, label=f"{label}, dr = {d}")
         convergence(ax_e, levels, [x["profile_error"] for x in m], f"profile, {label}", slope=1.0)
     s = np.linspace(0.5, 2.5, 11)
     ax_p.plot(s, (L - s) / L, "k--", lw=1, label="-12 mu U / H^2 (outlet p = 0)")
@@ -168,6 +178,11 @@ def evaluate(case, ctx) -> CaseResult:
     ax_u.set_xlabel("u_s / U (1 < s < 2, last snapshot)")
     ax_u.set_ylabel("n / H")
     ax_u.legend(fontsize=7)
+    ax_m.set_xlabel("t (s)")
+    ax_m.set_ylabel("(M / (rho A) - 1) / (dr / H)")
+    ax_m.axhline(0.1, color="k", ls="--", lw=0.8)
+    ax_m.axhline(-0.1, color="k", ls="--", lw=0.8)
+    ax_m.legend(fontsize=6)
     ax_n.set_xlabel("t (s)")
     ax_n.set_ylabel("(particles - final) / layer")
     ax_n.legend(fontsize=6)
@@ -180,10 +195,11 @@ def evaluate(case, ctx) -> CaseResult:
     table = Table("levels (slope: mean over the steps of the second half; scatter: one step's standard deviation / exact; "
                   "count columns in cross-section layers H / dr)",
                   ["case", "dr", "particles", "steps", "dp/ds (Pa/m)", "slope rel. error", "slope scatter",
-                   "profile error", "max discharge error", "count fluctuation", "count drift", "ledger closure"]
+                   "profile error", "max discharge error", "count fluctuation", "count drift", "ledger closure",
+                   "channel mass error (largest)"]
                   + COST_COLUMNS, rows)
     runs = [r for g in groups for r in g[4]]
     return CaseResult(name, case.kind, case.claim, [],
-                      [Figure("mean centreline pressure, profile, particle count, profile error ladder", fig_path)],
+                      [Figure("mean centreline pressure, profile, channel mass (band dashed), particle count, profile error ladder", fig_path)],
                       [table], total_cost(runs), samples, measured=measured)
 

@@ -231,5 +231,66 @@ TEST(OpenBoundaries2D, ConstantOpeningKeepsItsPressure) {
   }
 }
 
+// Eq. (15) with N_sv = 2, each vertex's half segments at its own velocity: on a profile linear in
+// y, u = -a y e_x through the opening x = 1 (inward), the open vertex at y_j takes a y_j dr, the
+// flux of the particle row it feeds (rows at y = j dr, dr apart), and the opening as a whole the
+// trapezoidal flux sum_j a y_j dr. With the segment mean (u_v0 + u_v1) / 2 the vertex beside each
+// wall took 1.25 a y_1 dr (the wall's corner segment all to it, plus a quarter of the next), and
+// the near-wall rows of the open channel over-filled (issue 13).
+TEST(OpenBoundaries2D, EachOpenVertexTakesTheFluxOfItsOwnRow) {
+  auto d = discretise({"boundary.1.pressure=0.0"});
+  d.refresh();
+  OpenBoundaries2D open(d, kRho, Vec2(0.0, -9.81), 0.1);
+  const double a_slope = 2.0, dt = 1e-3, dr = 0.1;
+  auto& p = d.particles;
+  for (std::size_t b = 0; b < p.size(); ++b) {
+    if (!open.is_open_vertex(b)) continue;
+    p.velocity[b] = Vec2(-a_slope * p.position[b].y(), 0.0);
+    p.volume[b] = 0.0;  // well below the release threshold m_ref / 2
+  }
+  const std::size_t n_before = p.size();
+  open.exchange_mass(dt);
+  ASSERT_EQ(p.size(), n_before);  // nothing released, nothing removed
+  int n_open = 0;
+  double total = 0.0;
+  for (std::size_t b = 0; b < p.size(); ++b) {
+    if (!open.is_open_vertex(b)) continue;
+    ++n_open;
+    const double y = p.position[b].y();
+    EXPECT_NEAR(p.volume[b], dt * a_slope * y * dr, 1e-15) << "vertex at y = " << y;
+    total += p.volume[b];
+  }
+  EXPECT_EQ(n_open, 9);
+  // the trapezoidal flux of the 10 segments, u = 0 at the corners (wall vertices): a dr sum_j y_j
+  EXPECT_NEAR(total, dt * a_slope * dr * 4.5, 1e-15);
+  EXPECT_NEAR(open.ledger().at(0).mass_in, kRho * total, 1e-9);
+}
+
+// A wet outflow vertex runs down to -m_ref / 2 (the mirror of the inlet's release cycle: the next
+// particle's cell reaches past the opening before it crosses) and no further; with the floor at 0
+// the open channel's outlet vertices held m_ref / 4 on average and the shifting held the outflow
+// back (issue 13). The ledger counts what the vertices gave out.
+TEST(OpenBoundaries2D, AWetOutflowVertexRunsDownToMinusHalfAParticle) {
+  auto d = discretise({"boundary.1.pressure=0.0"});
+  d.refresh();
+  OpenBoundaries2D open(d, kRho, Vec2(0.0, -9.81), 0.1);
+  const double v_ref = 0.1 * 0.1;
+  auto& p = d.particles;
+  for (std::size_t b = 0; b < p.size(); ++b) {
+    if (!open.is_open_vertex(b)) continue;
+    p.velocity[b] = Vec2(1.0, 0.0);  // outward: a flux of -dr per unit time per vertex
+    p.volume[b] = 0.0;
+  }
+  open.exchange_mass(0.3 * 0.1);  // -0.3 v_ref: within the band
+  for (std::size_t b = 0; b < p.size(); ++b) {
+    if (open.is_open_vertex(b)) EXPECT_NEAR(p.volume[b], -0.3 * v_ref, 1e-15);
+  }
+  open.exchange_mass(0.3 * 0.1);  // -0.6 v_ref: held at the band's floor
+  for (std::size_t b = 0; b < p.size(); ++b) {
+    if (open.is_open_vertex(b)) EXPECT_NEAR(p.volume[b], -0.5 * v_ref, 1e-15);
+  }
+  EXPECT_NEAR(open.ledger().at(0).mass_out, 9 * 0.5 * kRho * v_ref, 1e-9);
+}
+
 }  // namespace
 }  // namespace sluice

@@ -375,25 +375,31 @@ void OpenBoundaries2D::exchange_mass(double dt) {
   for (std::size_t a = 0; a < n; ++a) {
     if (!is_open_vertex(a)) continue;
     const int v = p.vertex_id[a];
-    // Each segment's flux S_s u_s . n_s is shared by its open vertices: half each (eq. 15 with
-    // N_sv = 2), all of it to the open vertex of a segment that ends on a wall vertex, so that the
-    // opening passes the whole flux of its segments.
+    // Eq. (15) with N_sv = 2: each vertex takes the flux through its half of each of its segments,
+    // (S_s / 2) u_v . n_s with its own velocity u_v; the half of a vertex that takes no share (a
+    // wall vertex, one above a solitary wave) goes to the segment's other vertex with that
+    // vertex's velocity, so that the opening passes the whole trapezoidal flux of its segments.
+    // With u_s = (u_v0 + u_v1) / 2 over the whole segment instead, the vertex next to a no-slip
+    // wall took (3 u_1 + u_2) S / 4 + u_1 S / 2 = 1.25 u_1 S on a linear profile, a quarter more
+    // than the particle row it feeds carries (u_1 S), and the slow near-wall rows over-filled the
+    // open channel (+1.7 % of its mass at dr = 0.05, issue 13).
     double flux = 0.0;  // m_dot_v / rho: volume per unit time
     int opening = -1;
     for (const int s : mesh.vertex_segments[static_cast<std::size_t>(v)]) {
       if (opening_of(s) < 0) continue;
       opening = opening_of(s);
       const auto [v0, v1] = mesh.segment_vertices[static_cast<std::size_t>(s)];
-      const Vec2 u_s = 0.5 * (p.velocity[static_cast<std::size_t>(disc_.particle_of_vertex[v0])] +
-                              p.velocity[static_cast<std::size_t>(disc_.particle_of_vertex[v1])]);
+      const auto velocity_of = [&](int w) { return p.velocity[static_cast<std::size_t>(disc_.particle_of_vertex[w])]; };
       // A vertex above a solitary wave takes no share either: the segment at the wave's surface
       // passes its flux to its wet vertex.
       const auto takes_share = [&](int w) {
         return mesh.vertex_kind[static_cast<std::size_t>(w)] != BoundaryKind::wall && !above_the_wave(w);
       };
-      const int n_open = takes_share(v0) + takes_share(v1);
-      if (n_open == 0 || !takes_share(v)) continue;
-      flux += mesh.segment_length[static_cast<std::size_t>(s)] * u_s.dot(mesh.segment_normal[static_cast<std::size_t>(s)]) / n_open;
+      if (!takes_share(v)) continue;
+      const int other = v0 == v ? v1 : v0;
+      Vec2 u_half = velocity_of(v);  // the velocity of v's half and, if w takes none, of w's
+      if (!takes_share(other)) u_half += velocity_of(other);
+      flux += 0.5 * mesh.segment_length[static_cast<std::size_t>(s)] * u_half.dot(mesh.segment_normal[static_cast<std::size_t>(s)]);
     }
     auto& entry = ledger_[static_cast<std::size_t>(opening)];
     // At an outflow vertex eq. (15) takes the flux of the vertex velocity, the Shepard mean of
@@ -401,15 +407,22 @@ void OpenBoundaries2D::exchange_mass(double dt) {
     // where the velocity varies across the kernel support (next to a no-slip wall the Shepard
     // mean is the faster fluid further in), and the difference accumulates: in the open channel
     // the vertex beside the outlet's corner reached -3.5 m_ref (a negative volume in every
-    // operator around it) and the run blew up at t = 3.9 s. An outflow vertex's mass is therefore
-    // kept in [0, +m_ref/2]: it gives out at most what has come in through it (no debt of
-    // particles still to cross), and what passes m_ref/2 leaves at once; the outflow then follows
-    // the particles and the ledger counts what actually left. A dry vertex takes nothing in.
+    // operator around it) and the run blew up at t = 3.9 s. A wet outflow vertex's mass is
+    // therefore kept in the inlet's band [-m_ref/2, +m_ref/2], the mirror of the release cycle:
+    // it runs down to -m_ref/2 while the next particle approaches (whose cell then reaches past
+    // the opening) and jumps by m_ref when it crosses, and what passes m_ref/2 leaves at once; the
+    // outflow then follows the particles and the ledger counts what actually left. With the band
+    // [0, +m_ref/2] (no debt of particles still to cross) the outlet's vertices held m_ref/4 on
+    // average, the concentration there was too high, and the shifting held the outflow back (a
+    // mean shift of -5 % of u within h of the open channel's outlet, issue 13). A dry vertex
+    // takes nothing in and gives out at most what it holds (band [0, +m_ref/2]).
     const bool dry = is_dry(a);
     if (dry) flux = std::min(flux, 0.0);
     const double before = p.volume[a] + gained[a];
     double change = dt * flux;
-    if (flux <= 0.0) change = std::clamp(before + change, std::min(before, 0.0), 0.5 * v_ref) - before;
+    if (flux <= 0.0) {
+      change = std::clamp(before + change, std::min(before, dry ? 0.0 : -0.5 * v_ref), 0.5 * v_ref) - before;
+    }
     (change > 0.0 ? entry.mass_in : entry.mass_out) += rho_ * std::abs(change);
     p.volume[a] += change + gained[a];
     if (flux > 0.0 && p.volume[a] > 0.5 * v_ref) {

@@ -93,6 +93,9 @@ BAD_INPUT = [
      ['boundary.3.profile="solitary"', "boundary.3.amplitude=2.0", "boundary.3.depth=1.0"], "run", 2,
      ["'boundary.3.amplitude' = 2 must be less than depth = 1"]),
     ("a probe outside the domain", TANK, ["probe.0.at=[5.0, 0.5]"], "run", 2, ["'probe.0.at' = (5, 0.5) lies outside"]),
+    # inside the boundaries' box, beyond the tank's sloping wall (x = 1.025 at y = 0.1)
+    ("a probe outside the walls", TANK, ["probe.0.at=[1.15, 0.1]"], "run", 2,
+     ["key 'probe.0.at' ('bottom'): the point (1.15, 0.1) lies outside the walls or inside a solid"]),
     ("free_surface_threshold = 1e9", TANK, ["pressure.free_surface_threshold=1e9"], "run", 2,
      ["'pressure.free_surface_threshold' = 1000000000 must be below 2"]),
 ]
@@ -110,6 +113,24 @@ def test_a_reproducer_is_exit_2_naming_the_key(tmp_path, name, scene, overrides,
     assert str(scene) in proc.stderr
     assert summary(out)["status"] == "invalid_input"
     assert time.monotonic() - start < 60  # refused before anything big is allocated or swept
+
+
+def test_a_line_probe_leaving_the_walls_is_refused(tmp_path):
+    scene = tmp_path / "tank.toml"
+    scene.write_text(TANK.read_text() + '[[probe]]\nname = "across"\nkind = "line"\n'
+                     'from = [0.5, 0.1]\nto = [1.15, 0.1]\nn_points = 14\n')
+    proc = sluice(*with_set(scene, tmp_path / "out"), timeout=60)
+    assert proc.returncode == 2, proc.stderr
+    # the first of its points beyond dr/2 from the sloping wall: x = 0.5 + 12 * 0.05 = 1.1
+    assert f"{scene}: key 'probe.1' ('across') (its point 12 of 14): the point (1.1, 0.1) lies outside the walls" in proc.stderr
+    assert summary(tmp_path / "out")["status"] == "invalid_input"
+
+
+def test_a_probe_on_a_wall_runs(tmp_path):
+    # within dr/2 of the sloping wall, outside it: on the wall, allowed (as the dam break's floor
+    # line ends on its side walls)
+    proc = sluice(*with_set(TANK, tmp_path / "out", "probe.0.at=[1.04, 0.1]"), timeout=60)
+    assert proc.returncode == 0, proc.stderr
 
 
 def test_two_probes_with_one_name_are_refused(tmp_path):

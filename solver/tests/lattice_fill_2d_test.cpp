@@ -112,5 +112,35 @@ TEST(LatticeFill2D, ARegionOutsideTheWallsIsCountedOrRefused) {
   }
 }
 
+// The probes' inside test: a box with a square solid in it (listed clockwise). Inside the fluid,
+// on a wall (within on_wall of a segment, also the solid's), outside the walls, inside the solid.
+TEST(LatticeFill2D, InFluidDomainRefusesPointsOutsideTheWallsAndInsideASolid) {
+  const double dr = 0.05;
+  const std::vector<Vec2> outer = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  const std::vector<Vec2> solid = {{0.4, 0.4}, {0.4, 0.6}, {0.6, 0.6}, {0.6, 0.4}};  // clockwise
+  const auto mesh = build_boundary_mesh_2d(
+      std::vector<PolylineSpec>{{"walls", outer, true, BoundaryKind::wall, true, {}, {}, {}},
+                                {"block", solid, true, BoundaryKind::wall, true, {}, {}, {}}},
+      dr, "s.toml");
+  const double on_wall = 0.5 * dr;
+  EXPECT_TRUE(in_fluid_domain_2d(mesh, {0.2, 0.2}, on_wall));
+  EXPECT_TRUE(in_fluid_domain_2d(mesh, {0.5, 0.8}, on_wall));   // above the solid
+  EXPECT_TRUE(in_fluid_domain_2d(mesh, {0.0, 0.5}, on_wall));   // on the left wall
+  EXPECT_TRUE(in_fluid_domain_2d(mesh, {1.02, 0.5}, on_wall));  // 0.4 dr beyond the right wall
+  EXPECT_TRUE(in_fluid_domain_2d(mesh, {0.5, 0.42}, on_wall));  // 0.4 dr inside the solid
+  EXPECT_FALSE(in_fluid_domain_2d(mesh, {1.03, 0.5}, on_wall));  // 0.6 dr beyond the wall
+  EXPECT_FALSE(in_fluid_domain_2d(mesh, {-0.5, 0.5}, on_wall));
+  EXPECT_FALSE(in_fluid_domain_2d(mesh, {0.5, 1.5}, on_wall));
+  EXPECT_FALSE(in_fluid_domain_2d(mesh, {0.5, 0.5}, on_wall));   // in the solid
+  EXPECT_FALSE(in_fluid_domain_2d(mesh, {0.45, 0.55}, on_wall));
+  // The sloping wall of a tank: outside it within the tank's box.
+  const std::vector<Vec2> tank = {{0, 0}, {1, 0}, {1.2, 0.8}, {0, 0.8}};
+  const auto sloped = build_boundary_mesh_2d(
+      std::vector<PolylineSpec>{{"tank", tank, true, BoundaryKind::wall, true, {}, {}, {}}}, 0.1, "s.toml");
+  EXPECT_TRUE(in_fluid_domain_2d(sloped, {1.0, 0.1}, 0.05));
+  EXPECT_TRUE(in_fluid_domain_2d(sloped, {1.04, 0.1}, 0.05));  // 0.015 from the slope
+  EXPECT_FALSE(in_fluid_domain_2d(sloped, {1.15, 0.1}, 0.05));
+}
+
 }  // namespace
 }  // namespace sluice

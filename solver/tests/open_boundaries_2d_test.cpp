@@ -283,11 +283,13 @@ TEST(OpenBoundaries2D, AWetOutflowVertexRunsDownToMinusHalfAParticle) {
   }
   open.exchange_mass(0.3 * 0.1);  // -0.3 v_ref: within the band
   for (std::size_t b = 0; b < p.size(); ++b) {
-    if (open.is_open_vertex(b)) EXPECT_NEAR(p.volume[b], -0.3 * v_ref, 1e-15);
+    if (!open.is_open_vertex(b)) continue;
+    EXPECT_NEAR(p.volume[b], -0.3 * v_ref, 1e-15);
   }
   open.exchange_mass(0.3 * 0.1);  // -0.6 v_ref: held at the band's floor
   for (std::size_t b = 0; b < p.size(); ++b) {
-    if (open.is_open_vertex(b)) EXPECT_NEAR(p.volume[b], -0.5 * v_ref, 1e-15);
+    if (!open.is_open_vertex(b)) continue;
+    EXPECT_NEAR(p.volume[b], -0.5 * v_ref, 1e-15);
   }
   EXPECT_NEAR(open.ledger().at(0).mass_out, 9 * 0.5 * kRho * v_ref, 1e-9);
 }

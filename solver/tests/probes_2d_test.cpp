@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+
+#include "input_error.hpp"
 
 namespace sluice {
 namespace {
@@ -81,6 +84,36 @@ TEST(SurfaceElevation, IsNaNOverADryColumn) {
   Particles<2> drop;
   drop.push_back({0.0, 0.5}, kDr * kDr, ParticleKind::free, -1);  // C never reaches 1/2
   EXPECT_TRUE(std::isnan(surface_elevation(drop, kernel, {}, 0.0, kDr)));
+}
+
+// Probes outside the walls are refused naming the file, the key and the point; points on a wall
+// (within dr/2, as the dam break's floor line ends on its side walls) are allowed. The tank of
+// reports/tests/fuzz_seeds/tank.toml: its right wall slopes from (1, 0) to (1.2, 0.8).
+TEST(ProbeCheck, APointOutsideTheWallsIsRefusedNamingFileKeyAndPoint) {
+  const std::vector<Vec2> tank = {{0, 0}, {1, 0}, {1.2, 0.8}, {0, 0.8}};
+  const auto mesh = build_boundary_mesh_2d(
+      std::vector<PolylineSpec>{{"tank", tank, true, BoundaryKind::wall, true, {}, {}, {}}}, kDr, "t.toml");
+  const auto message = [&](const std::vector<ProbeSpec>& probes) -> std::string {
+    try {
+      check_probes_in_fluid_domain_2d(probes, mesh, kDr, "t.toml");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  ProbeSpec point{"p", ProbeSpec::Kind::point, {0.5, 0.1}, {}, 21, "pressure", {}};
+  ProbeSpec floor{"floor", ProbeSpec::Kind::line, {0.0, 0.05}, {1.0125, 0.05}, 21, "pressure", {}};
+  EXPECT_EQ(message({point, floor}), "");  // both ends of the floor line on a wall
+  point.from = Vec2(1.15, 0.1);
+  const std::string refused = message({floor, point});
+  EXPECT_NE(refused.find("t.toml: key 'probe.1.at' ('p')"), std::string::npos) << refused;
+  EXPECT_NE(refused.find("(1.15, 0.1)"), std::string::npos) << refused;
+  // A line whose middle leaves the tank: its point k is named.
+  ProbeSpec across{"across", ProbeSpec::Kind::section, {0.5, 0.1}, {0.5, 1.5}, 15, "pressure", {}};
+  const std::string line = message({across});
+  EXPECT_NE(line.find("key 'probe.0' ('across') (its point 8 of 15)"), std::string::npos) << line;
+  across.to = Vec2(0.5, 0.8);
+  EXPECT_EQ(message({across}), "");
 }
 
 }  // namespace

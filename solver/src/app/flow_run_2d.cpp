@@ -337,6 +337,7 @@ int run_flow_2d(const Scene& scene, const FlowRunOptions& options) {
 
   const double dr = scene.numerics.dr, h = scene.numerics.h();
   auto mesh = build_boundary_mesh_2d(scene.boundaries, dr, scene.source, scene.periodicity);
+  check_probes_in_fluid_domain_2d(flow.probes, mesh, dr, scene.source, scene.periodicity);
   std::vector<std::string> fill_warnings;  // fluid regions trimmed by the walls
   const auto fluid = fill_fluid_2d(scene.fluids, mesh, dr, scene.lattice, scene.source, scene.periodicity,
                                    &fill_warnings);

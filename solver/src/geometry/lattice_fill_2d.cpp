@@ -68,6 +68,20 @@ std::string nearest_boundary(const Vec2& p, const BoundaryMesh2D& mesh) {
 
 }  // namespace
 
+bool in_fluid_domain_2d(const BoundaryMesh2D& mesh, const Vec2& p, double on_wall,
+                        const Periodicity<2>& periodicity) {
+  const Vec2 x = periodicity.wrap(p);
+  for (std::size_t s = 0; s < mesh.n_segments(); ++s) {
+    const Vec2 image = mesh.segment_start(s) + periodicity.min_image(x - mesh.segment_start(s));
+    if (distance_to_segment(image, mesh.segment_start(s), mesh.segment_end(s)) <= on_wall) return true;
+  }
+  int winding_above = 0;
+  for (const auto& c : column_crossings(mesh, x.x())) {
+    if (c.y > x.y()) winding_above += c.direction;
+  }
+  return winding_above == 1;
+}
+
 std::vector<Vec2> fill_fluid_2d(std::span<const FluidRegionSpec> regions, const BoundaryMesh2D& mesh,
                                 double dr, const LatticeOptions& options, std::string_view source,
                                 const Periodicity<2>& periodicity, std::vector<std::string>* warnings) {

@@ -32,4 +32,11 @@ std::vector<Vec2> fill_fluid_2d(std::span<const FluidRegionSpec> regions, const 
                                 const Periodicity<2>& periodicity = {},
                                 std::vector<std::string>* warnings = nullptr);
 
+// Whether the point p lies in the fluid domain the boundaries enclose: the fill's inside test
+// (winding number 1 about the oriented loops, counted along the vertical ray above p; 0 outside
+// the walls and inside a solid, whose loop runs clockwise) or within `on_wall` of a segment (a
+// point on a wall, such as a probe line's end on a side wall). p is wrapped into the period first.
+bool in_fluid_domain_2d(const BoundaryMesh2D& mesh, const Vec2& p, double on_wall,
+                        const Periodicity<2>& periodicity = {});
+
 }  // namespace sluice

@@ -11,6 +11,9 @@
 #include <stdexcept>
 
 #include "cell_grid.hpp"
+#include "format.hpp"
+#include "input_error.hpp"
+#include "lattice_fill_2d.hpp"
 
 namespace sluice {
 namespace {
@@ -83,6 +86,33 @@ double surface_elevation(const Particles<2>& particles, const WendlandC2<2>& ker
     (concentration(mid) >= 0.5 ? below : above) = mid;
   }
   return 0.5 * (above + below) - 0.5 * dr;
+}
+
+void check_probes_in_fluid_domain_2d(const std::vector<ProbeSpec>& probes, const BoundaryMesh2D& mesh,
+                                     double dr, const std::string& source,
+                                     const Periodicity<2>& periodicity) {
+  for (std::size_t i = 0; i < probes.size(); ++i) {
+    const auto& probe = probes[i];
+    if (probe.kind == ProbeSpec::Kind::elevation) continue;
+    const std::string key = "probe." + std::to_string(i);
+    const int n = probe.kind == ProbeSpec::Kind::point ? 1 : probe.n_points;
+    for (int k = 0; k < n; ++k) {
+      const Vec2 x = n == 1 ? probe.from
+                            : Vec2(probe.from + (probe.to - probe.from) * (static_cast<double>(k) / (n - 1)));
+      if (in_fluid_domain_2d(mesh, x, 0.5 * dr, periodicity)) continue;
+      const std::string where = probe.kind == ProbeSpec::Kind::point ? key + ".at"
+                                : k == 0                             ? key + ".from"
+                                : k == n - 1                         ? key + ".to"
+                                                                     : key;
+      const std::string point = probe.kind == ProbeSpec::Kind::point || k == 0 || k == n - 1
+                                    ? ""
+                                    : " (its point " + std::to_string(k) + " of " + std::to_string(n) + ")";
+      throw InputError(source + ": key '" + where + "' ('" + probe.name + "')" + point + ": the point " +
+                       format_point<2>(x) +
+                       " lies outside the walls or inside a solid (more than dr/2 = " + format_number(0.5 * dr) +
+                       " from every wall): the probe would interpolate the fluid across a wall");
+    }
+  }
 }
 
 ProbeWriter::ProbeWriter(const std::vector<ProbeSpec>& probes, const std::filesystem::path& out_dir,

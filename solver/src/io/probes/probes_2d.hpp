@@ -13,6 +13,16 @@
 
 namespace sluice {
 
+// Refuses (InputError naming the file, the probe's key and the point) a probe point that lies
+// outside the walls or inside a solid, where the Shepard sums would interpolate the fluid on the
+// other side of a wall or report NaN: a point probe's `at`, every sampled point of a line or a
+// section (`from`, `to` and the points between). Points within dr/2 of a segment are on the wall
+// and allowed (the dam break's floor line ends on its side walls). Elevation gauges are vertical
+// lines and are checked by the scene reader against the boundaries' box only.
+void check_probes_in_fluid_domain_2d(const std::vector<ProbeSpec>& probes, const BoundaryMesh2D& mesh,
+                                     double dr, const std::string& source,
+                                     const Periodicity<2>& periodicity = {});
+
 class ProbeWriter {
  public:
   // Opens out_dir/probes/<name>.csv for each probe; append keeps rows already there (a restart).

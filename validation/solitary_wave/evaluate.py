@@ -10,6 +10,7 @@ from __future__ import annotations
 import csv
 import math
 
+import h5py
 import matplotlib
 
 matplotlib.use("Agg")
@@ -99,6 +100,27 @@ def stray_steps(folder):
     return stray, max(float(r["kinetic_energy"]) for r in rows)
 
 
+def submerged_box_error(run, d, length, dr):
+    """The largest |sum dr^2 w(y) / A - 1| over the snapshots, over the free particles in the fixed
+    columns d <= x <= length - d: w = 1 below d / 2 - dr, falling linearly to 0 at d / 2 + dr (a hard
+    top edge counted whole rows in or out where the wave lifts them: +2.5 % under the A = 0.1 d
+    crest at dr = d / 10), A = the columns' width times the integral of w less the bed's half cell
+    dr / 2 (case.toml)."""
+    x0, x1 = (math.floor(d / dr) + 0.5) * dr, (math.floor((length - d) / dr) + 0.5) * dr
+    mid = 0.5 * d
+    area = (x1 - x0) * (mid - 0.5 * dr)  # the integral of w from the bed: mid, less dr / 2
+    worst = 0.0
+    for path in sorted((run.folder / "snapshots").glob("snap_*.h5")):
+        with h5py.File(path, "r") as f:
+            free = f["kind"][:] == 0
+            x = f["position"][:][free]
+        inside = (x[:, 0] >= x0) & (x[:, 0] < x1)
+        weight = np.clip((mid + dr - x[inside, 1]) / (2.0 * dr), 0.0, 1.0)
+        error = float(np.sum(weight)) * dr * dr / area - 1.0
+        worst = error if abs(error) > abs(worst) else worst
+    return worst
+
+
 def measure(run, amplitude, gauges):
     """Everything the flat-bed checks need from one run of the long flume."""
     scene = resolved(run)
@@ -131,10 +153,12 @@ def measure(run, amplitude, gauges):
     steps = np.linspace(0.0, float(t[-1]), 200001)
     imposed = rho * kdv(amplitude, d, g)[1] * float(np.trapz(imposed_eta(steps, amplitude, d, g), steps))
     n_stray, ke_max = stray_steps(run.folder)
+    walls = next(b for b in scene["boundary"] if b["name"] == "walls")
+    box_error = submerged_box_error(run, d, max(p[0] for p in walls["points"]), scene["numerics"]["dr"])
     return {"t": t, "xs": xs, "eta": eta, "tc": tc, "ac": ac, "d": d, "g": g, "nu": nu,
             "celerity": c_fit / math.sqrt(g * (d + a_mean)), "celerity_a0": c_fit / kdv(amplitude, d, g)[1],
             "loss": -slope, "keulegan_loss": keulegan_loss, "shape": shape, "shape_theory": shape_theory, "tail": tail, "closure": closure,
-            "volume": entered / imposed, "stray": n_stray, "ke_max": ke_max}
+            "volume": entered / imposed, "stray": n_stray, "ke_max": ke_max, "box": box_error}
 
 
 def reflection(out_run, ref_run, x_r):
@@ -190,7 +214,7 @@ def evaluate(case, ctx) -> CaseResult:
     labels = {r: f"A/d = {r:g}" for r in ratios}
     quantities = ("|C / sqrt(g (d + A)) - 1|", "crest-height loss per d", "shape rms / KdV-second-order rms",
                   "trailing tail max |eta| / A", "mass ledger closure", "volume in / (rho C int eta dt)",
-                  "steps with stray particles")
+                  "steps with stray particles", "submerged box mass error")
     measured = {q: {} for q in quantities}
     measured["|loss change to the next finer level| per d"] = {}
     measured["1 - volume in / (rho C int eta dt)"] = {}
@@ -211,7 +235,7 @@ def evaluate(case, ctx) -> CaseResult:
             rows.append([labels[r], dr, int(run.summary["n_particles"]), int(run.summary["n_steps"]), m["celerity"] - 1.0,
                          m["celerity_a0"] - 1.0, m["loss"], m["keulegan_loss"], m["shape"], m["shape_theory"], m["tail"],
                          m["volume"],
-                         m["closure"], m["stray"]] + cost_cells(run))
+                         m["closure"], m["stray"], m["box"]] + cost_cells(run))
             style = "-" if li == len(levels) - 1 else ":"
             ax_a.plot(m["xs"] / m["d"], m["ac"] / amplitude, marker="o", ls=style, color=f"C{ri}", label=f"{labels[r]}, dr = {dr}")
             if li == len(levels) - 1:
@@ -226,9 +250,9 @@ def evaluate(case, ctx) -> CaseResult:
                 ax.set_ylabel("eta / A")
                 ax.legend(fontsize=7, ncol=3)
         lab = labels[r]
-        for q, key in zip(quantities, ("celerity", "loss", "shape", "tail", "closure", "volume", "stray")):
+        for q, key in zip(quantities, ("celerity", "loss", "shape", "tail", "closure", "volume", "stray", "box")):
             values = [abs(m[key] - 1.0) if key == "celerity" else m["shape"] / m["shape_theory"] if key == "shape"
-                      else m[key] for m in per_level]
+                      else abs(m[key]) if key == "box" else m[key] for m in per_level]
             measured[q][lab] = Ladder(levels, values)
         measured["1 - volume in / (rho C int eta dt)"][lab] = Ladder(levels, [1.0 - m["volume"] for m in per_level])
         # one value per pair of neighbouring levels, labelled by the coarser (none with one level)
@@ -281,7 +305,7 @@ def evaluate(case, ctx) -> CaseResult:
                   f"x = {gauges['fit_from']:g} m; Keulegan's at the mean crest height there)",
                   ["wave", "dr", "particles", "steps", "C / sqrt(g (d + A_measured)) - 1", "C / sqrt(g (d + A0)) - 1",
                    "loss per d", "Keulegan's loss per d", "shape rms / A", "KdV / 2nd-order rms", "tail / A", "volume in / imposed",
-                   "ledger closure", "steps with stray particles"] + COST_COLUMNS, rows)
+                   "ledger closure", "steps with stray particles", "submerged box mass error"] + COST_COLUMNS, rows)
     r_table = Table(f"reflection at x = {refl['at']:g} m: R = max |eta_outlet - eta_reference| / incident crest",
                     ["outlet", "wave", "dr", "particles", "steps", "R", "note"] + COST_COLUMNS, r_rows)
     all_runs = list(runs.values()) + list(out_runs.values())

@@ -189,6 +189,21 @@ initial = 0.5
 reference = 0.5
 expansion = 2e-4
 mean_gradient = [0.1, 0.0]
+[turbulence]
+model = "k-epsilon"
+c_mu = 0.09
+c_eps1 = 1.44
+c_eps2 = 1.92
+sigma_k = 1.0
+sigma_eps = 1.3
+kappa = 0.41
+c_r = 5.2
+k_min = 1e-12
+epsilon_min = 1e-12
+initial_k = 1e-4
+initial_epsilon = 1e-5
+log_law_u_star = 0.05
+log_law_depth = 0.5
 )";
 
 std::vector<std::string> scenes_setting_every_key() {

@@ -109,6 +109,13 @@ FieldSet snapshot_fields(const Particles<2>& p, const std::vector<std::string>& 
     f.add_scalar_field("temperature", p.temperature);
     f.units["temperature"] = "K";
   }
+  if (p.has_turbulence) {
+    // always where the scene has k-epsilon (vertex particles: their no-exchange means)
+    f.add_scalar_field("k", p.k);
+    f.units["k"] = "m^2/s^2";
+    f.add_scalar_field("epsilon", p.epsilon);
+    f.units["epsilon"] = "m^2/s^3";
+  }
   return f;
 }
 
@@ -147,7 +154,8 @@ struct CsvColumn {
   const char* unit;        // SI; "1" for counts and ratios; energies are per unit depth in 2-D
 };
 
-std::vector<CsvColumn> diagnostics_row(const DiagnosticsState& s, const StepReport& r, bool temperature) {
+std::vector<CsvColumn> diagnostics_row(const DiagnosticsState& s, const StepReport& r, bool temperature,
+                                       bool turbulence = false) {
   const auto& e = r.energy;
   std::vector<CsvColumn> row = {{"step", static_cast<double>(s.step), 0, "1"},
           {"time", s.time, 17, "s"},
@@ -188,6 +196,15 @@ std::vector<CsvColumn> diagnostics_row(const DiagnosticsState& s, const StepRepo
     row.push_back({"heat_rate_source", h.source_rate, 17, "K m^2/s"});
     row.push_back({"temperature_min", h.t_min, 17, "K"});
     row.push_back({"temperature_max", h.t_max, 17, "K"});
+  }
+  if (turbulence) {
+    // k-epsilon (k_epsilon_2d.hpp): the mean shear velocity of the wall function's stress,
+    // sqrt(|sum_a V_a gamma_a (wall term)_a| / sum |s|), and the largest nu_T and k after the step
+    const auto& t = r.turbulence;
+    row.push_back({"wall_u_star", t.u_star(), 17, "m/s"});
+    row.push_back({"wall_force", t.wall_force, 17, "m^3/s^2"});
+    row.push_back({"nu_t_max", t.nu_t_max, 17, "m^2/s"});
+    row.push_back({"k_max", t.k_max, 17, "m^2/s^2"});
   }
   return row;
 }
@@ -257,6 +274,7 @@ FieldSet checkpoint_state(const Particles<2>& p, const Clock& clock) {
                       std::vector<std::int32_t>(p.vertex_id.begin(), p.vertex_id.end()));
   f.add_integer_field("id", p.id);
   if (p.has_temperature) f.add_scalar_field("temperature", p.temperature);
+  if (p.has_turbulence) f.add_scalar_field("k", p.k), f.add_scalar_field("epsilon", p.epsilon);
   f.counters["next_id"] = p.next_id;
   f.scalars["time"] = clock.time;
   f.scalars["next_output"] = clock.next_output;
@@ -276,6 +294,7 @@ void restore_state(Particles<2>& p, Clock& clock, const FieldSet& f, const std::
   for (const char* name : {"kind", "vertex_id", "free_surface", "id"}) need(name, true);
   p = Particles<2>{};
   p.has_temperature = f.real.count("temperature") != 0;  // restart_check_2d matched it to the scene
+  p.has_turbulence = f.real.count("k") != 0;              // and k, epsilon
   for (std::size_t a = 0; a < n; ++a) {
     const auto kind = static_cast<ParticleKind>(f.integer.at("kind")[a]);
     p.push_back(Vec2(f.real.at("position")[2 * a], f.real.at("position")[2 * a + 1]), f.real.at("volume")[a],
@@ -285,6 +304,7 @@ void restore_state(Particles<2>& p, Clock& clock, const FieldSet& f, const std::
     p.free_surface[a] = static_cast<std::uint8_t>(f.integer.at("free_surface")[a]);
     p.id[a] = f.integer.at("id")[a];
     if (p.has_temperature) p.temperature[a] = f.real.at("temperature")[a];
+    if (p.has_turbulence) p.k[a] = f.real.at("k")[a], p.epsilon[a] = f.real.at("epsilon")[a];
   }
   p.next_id = f.counters.at("next_id");
   clock.time = f.scalars.at("time");
@@ -384,6 +404,7 @@ int run_flow_2d(const Scene& scene, const FlowRunOptions& options) {
   ProjectionStep2D stepper(disc, flow, dr, thermal);
   if (!options.restart) stepper.empty_dry_open_vertices();
   if (!options.restart && stepper.temperature()) stepper.temperature()->initialise();
+  if (!options.restart && stepper.turbulence()) stepper.turbulence()->initialise();
   if (restored) {
     // a checkpoint from before the lagged-gradient rule has no previous dt: then take none (0)
     const auto found = restored->scalars.find("previous_dt");
@@ -415,9 +436,9 @@ int run_flow_2d(const Scene& scene, const FlowRunOptions& options) {
   std::FILE* diag = std::fopen((out / "diagnostics.csv").c_str(), options.restart ? "a" : "w");
   if (!diag) throw std::runtime_error("cannot write " + (out / "diagnostics.csv").string());
   if (!options.restart) {
-    std::fprintf(diag, "%s\n", csv_header(diagnostics_row({}, StepReport{}, flow.temperature.has_value())).c_str());
+    std::fprintf(diag, "%s\n", csv_header(diagnostics_row({}, StepReport{}, flow.temperature.has_value(), flow.turbulence.has_value())).c_str());
     std::ofstream(out / "diagnostics_units.json")
-        << csv_units_json(diagnostics_row({}, StepReport{}, flow.temperature.has_value()));
+        << csv_units_json(diagnostics_row({}, StepReport{}, flow.temperature.has_value(), flow.turbulence.has_value()));
     snapshots.write(snapshot_fields(p, flow.output.fields, disc.mesh), clock.time, clock.step);
     probes.write(disc, clock.time);
     clock.next_output = flow.output.interval;
@@ -555,7 +576,7 @@ int run_flow_2d(const Scene& scene, const FlowRunOptions& options) {
       measure_particles(p, flow.bounds, flow.fluid.gravity, now);
       now.step_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       stray_total += std::max<std::int64_t>(now.n_faster_than_bound, 0) + std::max<std::int64_t>(now.n_above_bound, 0);
-      std::fprintf(diag, "%s\n", csv_values(diagnostics_row(now, report, flow.temperature.has_value())).c_str());
+      std::fprintf(diag, "%s\n", csv_values(diagnostics_row(now, report, flow.temperature.has_value(), flow.turbulence.has_value())).c_str());
       if (ledger_file) {
         const double mass = openings.fluid_mass();
         double net = 0.0;

@@ -81,6 +81,13 @@ void check_restart_state_2d(const FieldSet& f, const Scene& scene, const Boundar
     fail("field 'temperature', but the scene has no [temperature]");
   }
   const std::vector<double>* temperature = with_temperature ? &real("temperature", 1) : nullptr;
+  // k and epsilon: present exactly when the scene has [turbulence], positive and finite
+  const bool with_turbulence = scene.flow && scene.flow->turbulence;
+  for (const char* name : {"k", "epsilon"}) {
+    if (!with_turbulence && f.real.count(name)) fail(std::string("field '") + name + "', but the scene has no [turbulence]");
+  }
+  const std::vector<double>* k = with_turbulence ? &real("k", 1) : nullptr;
+  const std::vector<double>* epsilon = with_turbulence ? &real("epsilon", 1) : nullptr;
   const auto next_id = f.counters.find("next_id");
   if (next_id == f.counters.end()) fail("no counter 'next_id'");
   // ids are unique and below next_id (particles.hpp): a duplicate would merge two pathlines
@@ -114,6 +121,10 @@ void check_restart_state_2d(const FieldSet& f, const Scene& scene, const Boundar
       fail(particle + ": pressure " + format_number(pressure[a]) + " is not finite");
     if (temperature && !std::isfinite((*temperature)[a]))
       fail(particle + ": temperature " + format_number((*temperature)[a]) + " is not finite");
+    if (k && !(std::isfinite((*k)[a]) && (*k)[a] > 0.0))
+      fail(particle + ": k " + format_number((*k)[a]) + " is not finite and positive");
+    if (epsilon && !(std::isfinite((*epsilon)[a]) && (*epsilon)[a] > 0.0))
+      fail(particle + ": epsilon " + format_number((*epsilon)[a]) + " is not finite and positive");
     if (free_surface[a] != 0 && free_surface[a] != 1) {
       fail(particle + ": free_surface = " + std::to_string(free_surface[a]) +
            " is neither 0 nor 1");

@@ -34,6 +34,9 @@ struct Particles {
   // Optional fields: empty unless switched on (a scene without temperature carries no T).
   bool has_temperature = false;
   std::vector<double> temperature;  // K
+  bool has_turbulence = false;      // k-epsilon (k_epsilon_2d.hpp)
+  std::vector<double> k;            // turbulent kinetic energy, m^2/s^2
+  std::vector<double> epsilon;      // its dissipation rate, m^2/s^3
 
   std::int64_t next_id = 0;                // the id of the next particle created
 
@@ -49,6 +52,7 @@ struct Particles {
     pressure.push_back(0.0);
     free_surface.push_back(0);
     if (has_temperature) temperature.push_back(0.0);
+    if (has_turbulence) this->k.push_back(0.0), epsilon.push_back(0.0);
     // int32 ids, as the output files store them: 2^31 - 1 creations per run
     if (next_id > std::numeric_limits<std::int32_t>::max()) {
       throw std::overflow_error("particle ids exhausted: 2^31 - 1 particles created in one run");
@@ -63,6 +67,7 @@ struct Particles {
     position.resize(n), volume.resize(n), gamma.resize(n), kind.resize(n), vertex_id.resize(n);
     velocity.resize(n), pressure.resize(n), free_surface.resize(n), id.resize(n);
     if (has_temperature) temperature.resize(n);
+    if (has_turbulence) k.resize(n), epsilon.resize(n);
   }
 
   // new[i] = old[order[i]]
@@ -81,12 +86,20 @@ struct Particles {
     permute(free_surface);
     permute(id);
     if (has_temperature) permute(temperature);
+    if (has_turbulence) permute(k), permute(epsilon);
   }
 
   // Switches the temperature field on, every particle at t0.
   void enable_temperature(double t0) {
     has_temperature = true;
     temperature.assign(size(), t0);
+  }
+
+  // Switches k and epsilon on, every particle at (k0, eps0).
+  void enable_turbulence(double k0, double eps0) {
+    has_turbulence = true;
+    k.assign(size(), k0);
+    epsilon.assign(size(), eps0);
   }
 };
 

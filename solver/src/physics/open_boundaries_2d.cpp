@@ -370,6 +370,7 @@ void OpenBoundaries2D::exchange_mass(double dt) {
     Vec2 x, u;
     double p;
     double t;  // the vertex's temperature (an inlet's imposed one) where temperature is on
+    double k, epsilon;  // the vertex's k and epsilon where k-epsilon is on
   };
   std::vector<Release> released;
   for (std::size_t a = 0; a < n; ++a) {
@@ -413,7 +414,8 @@ void OpenBoundaries2D::exchange_mass(double dt) {
     (change > 0.0 ? entry.mass_in : entry.mass_out) += rho_ * std::abs(change);
     p.volume[a] += change + gained[a];
     if (flux > 0.0 && p.volume[a] > 0.5 * v_ref) {
-      released.push_back({p.position[a], p.velocity[a], p.pressure[a], p.has_temperature ? p.temperature[a] : 0.0});
+      released.push_back({p.position[a], p.velocity[a], p.pressure[a], p.has_temperature ? p.temperature[a] : 0.0,
+                          p.has_turbulence ? p.k[a] : 0.0, p.has_turbulence ? p.epsilon[a] : 0.0});
       p.volume[a] -= v_ref;
       ++entry.created;
     }
@@ -430,6 +432,7 @@ void OpenBoundaries2D::exchange_mass(double dt) {
     p.velocity.back() = r.u;
     p.pressure.back() = r.p;
     if (p.has_temperature) p.temperature.back() = r.t;
+    if (p.has_turbulence) p.k.back() = r.k, p.epsilon.back() = r.epsilon;
   }
   if (kept.size() != n || !released.empty()) disc_.index_vertices();
 }

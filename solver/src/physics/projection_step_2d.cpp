@@ -48,6 +48,7 @@ ProjectionStep2D::ProjectionStep2D(UsawDiscretisation2D& disc, const FlowSpec& f
   for (const Vec2& u : disc_.mesh.segment_wall_velocity)
     any_moving_wall_ = any_moving_wall_ || u != Vec2::Zero();
   if (flow.temperature) temperature_.emplace(disc, *flow.temperature, std::move(thermal), dr);
+  if (flow.turbulence) turbulence_.emplace(disc, *flow.turbulence, flow.fluid, dr);
 }
 
 double ProjectionStep2D::allowed_dt() const {
@@ -57,7 +58,9 @@ double ProjectionStep2D::allowed_dt() const {
   for (std::size_t a = 0; a < p.size(); ++a) u_max = std::max(u_max, p.velocity[a].norm());
   const auto& t = flow_.time;
   // the explicit diffusion of momentum and, with temperature, of heat
-  const double diffusivity = temperature_ ? std::max(flow_.fluid.nu, flow_.temperature->diffusivity) : flow_.fluid.nu;
+  double diffusivity = temperature_ ? std::max(flow_.fluid.nu, flow_.temperature->diffusivity) : flow_.fluid.nu;
+  // with k-epsilon, the eddy viscosity too (nu + nu_T; nu_T / sigma_k <= nu_T with Table 1)
+  if (turbulence_ && p.has_turbulence) diffusivity = std::max(diffusivity, flow_.fluid.nu + turbulence_->max_eddy_viscosity());
   double dt = std::min(t.dt_max, t.viscous * h * h / diffusivity);
   if (u_max > 0.0) dt = std::min(dt, t.cfl * h / u_max);
   const double g = flow_.fluid.gravity.norm();
@@ -210,8 +213,12 @@ void ProjectionStep2D::predict_free_and_vertex_velocities(double dt) {
       }
       continue;
     }
-    const Vec2 lap = velocity_laplacian_2d(disc_, p.velocity, a, dr_);  // eqs (12), (20), (21)
-    viscous_increment_[a] = dt * nu * lap;
+    if (turbulence_) {
+      viscous_increment_[a] = dt * turbulence_->viscous_acceleration(p.velocity, a);  // L{nu + nu_T, u}
+    } else {
+      const Vec2 lap = velocity_laplacian_2d(disc_, p.velocity, a, dr_);  // eqs (12), (20), (21)
+      viscous_increment_[a] = dt * nu * lap;
+    }
     predicted_[a] = p.velocity[a] + viscous_increment_[a] + body_force_increment(dt, a);
   }
   if (open_.any() && flow_.pressure.inflow_neumann) {
@@ -438,6 +445,10 @@ void ProjectionStep2D::check_finite(std::int64_t step) const {
                        " in the particle at " + format_point<2>(p.position[a]) +
                        " (velocity " + format_point<2>(p.velocity[a]) + ", pressure " + format_number(p.pressure[a]) + ")");
     }
+    if (p.has_turbulence && !(std::isfinite(p.k[a]) && std::isfinite(p.epsilon[a]))) {
+      throw RunFailure("non-finite k or epsilon at step " + std::to_string(step) + " in the particle at " +
+                       format_point<2>(p.position[a]));
+    }
     if (p.has_temperature && !std::isfinite(p.temperature[a])) {
       throw RunFailure("non-finite temperature at step " + std::to_string(step) + " in the particle at " +
                        format_point<2>(p.position[a]) + " (is dt within viscous h^2 / kappa?)");
@@ -505,6 +516,10 @@ StepReport ProjectionStep2D::advance(double dt, std::int64_t step, double time) 
   mark_dry_vertices();                                      // stage 1b
   invert_gradient_moments();                                // M_a^-1 for this step's positions
   if (temperature_) temperature_->set_vertex_temperatures();  // T_v^n for the buoyancy
+  if (turbulence_) {                                        // stage 2a, eq. (13) first lines
+    turbulence_->advance(dt, temperature_ ? flow_.temperature->expansion : 0.0);
+    report.turbulence = turbulence_->report(disc_.particles.velocity);
+  }
   predict_velocity(dt, energy);                             // stage 2, eqs (13), (20), (21)
   if (temperature_) report.heat = temperature_->advance(dt);  // stage 2b, eq. (13) sixth line
   report.n_free_surface = detect_free_surface();            // stage 3

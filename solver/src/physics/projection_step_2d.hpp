@@ -5,6 +5,8 @@
 //   2. viscous prediction  v~ = v + dt (L{nu, u} + g), no-slip walls through the vertex values
 //      and the wall shear (du/dn)_as = (u_a - u_s) / dr_as (eqs 20, 21); with temperature the
 //      body force is Boussinesq's g (1 - beta (T^n - T_0)) (eq. 13, third line);
+//   2a. with k-epsilon (k_epsilon_2d.hpp): k, epsilon to n+1 from u^n (eq. 13, first two lines),
+//       then nu_T^{n+1}; the prediction's viscous term is L{nu + nu_T, u} with the wall function;
 //   2b. temperature T^{n+1} = T^n + dt kappa L{T^n} (eq. 13, sixth line; temperature_2d.hpp);
 //   3. free surface: particles whose position divergence D{r} falls below a threshold get p = 0;
 //   3b. openings: the pressure conditions of the step (Orlanski, Bernoulli;
@@ -33,6 +35,7 @@
 
 #include "energy_budget.hpp"
 #include "flow_spec.hpp"
+#include "k_epsilon_2d.hpp"
 #include "linear_solver.hpp"
 #include "open_boundaries_2d.hpp"
 #include "ppe_assembly_2d.hpp"
@@ -58,6 +61,7 @@ struct StepReport {
   EnergyBudget energy;
   StageSeconds seconds;
   HeatReport heat;  // scenes with temperature
+  TurbulenceReport turbulence;  // scenes with k-epsilon
 };
 
 class ProjectionStep2D {
@@ -69,6 +73,10 @@ class ProjectionStep2D {
   // Temperature, where the scene switches it on (else none: no T array, no cost).
   const std::optional<Temperature2D>& temperature() const { return temperature_; }
   std::optional<Temperature2D>& temperature() { return temperature_; }
+
+  // k-epsilon, where the scene switches it on (else none: no k, epsilon arrays, no cost).
+  const std::optional<KEpsilon2D>& turbulence() const { return turbulence_; }
+  std::optional<KEpsilon2D>& turbulence() { return turbulence_; }
 
   // The time step the rule allows now.
   double allowed_dt() const;
@@ -121,6 +129,7 @@ class ProjectionStep2D {
   std::unique_ptr<LinearSolver> linear_solver_;
   OpenBoundaries2D open_;
   std::optional<Temperature2D> temperature_;
+  std::optional<KEpsilon2D> turbulence_;
   std::vector<Vec2> predicted_;           // v~ on every particle
   std::vector<Vec2> viscous_increment_;  // dt nu L{u} of the prediction, for the energy budget
   std::vector<double> pressure_solution_;

@@ -115,9 +115,22 @@ struct TemperatureSpec {
   Vec2 mean_gradient = Vec2::Zero();  // G, K/m
 };
 
+// k-epsilon turbulence (the [turbulence] table with model = "k-epsilon"; its presence switches it
+// on): eqs (1)-(4) and (13) with the constants of Table 1 and the log-law wall function
+// (k_epsilon_2d.hpp). The optional start is eq. (38) with y the distance to the nearest wall.
+struct TurbulenceSpec {
+  double c_mu = 0.09, c_eps1 = 1.44, c_eps2 = 1.92, sigma_k = 1.0, sigma_eps = 1.3;  // Table 1
+  double kappa = 0.41, c_r = 5.2;  // the log law of eq. (38)
+  double initial_k = 1e-10, initial_epsilon = 1e-10;  // uniform start (m^2/s^2, m^2/s^3)
+  std::optional<double> log_law_u_star;  // m/s: start from eq. (38) with this u_* ...
+  double log_law_depth = 0.0;            // ... and this depth d (m)
+  double k_min = 1e-12, epsilon_min = 1e-12;  // floors (the sinks divide by k)
+};
+
 struct FlowSpec {
   FluidProperties fluid;
   std::optional<TemperatureSpec> temperature;  // none: no T array, no cost
+  std::optional<TurbulenceSpec> turbulence;    // none: no k, epsilon arrays, no cost
   PhysicalBounds bounds;
   TimeStepping time;
   PressureOptions pressure;

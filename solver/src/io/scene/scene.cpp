@@ -597,6 +597,32 @@ FlowSpec read_flow(toml::table& root, TableReader& top, const std::string& file)
     r.finish();
     flow.temperature = temperature;
   }
+  if (toml::table* t = top.subtable("turbulence")) {
+    // TurbulenceSpec: its presence with model = "k-epsilon" switches k-epsilon on
+    TableReader r(*t, "turbulence", file);
+    const std::string model = r.string("model");
+    if (model != "k-epsilon") r.fail("model", "= \"" + model + "\" (known: k-epsilon)");
+    TurbulenceSpec c;
+    c.c_mu = r.positive("c_mu", c.c_mu);
+    c.c_eps1 = r.positive("c_eps1", c.c_eps1);
+    c.c_eps2 = r.positive("c_eps2", c.c_eps2);
+    c.sigma_k = r.positive("sigma_k", c.sigma_k);
+    c.sigma_eps = r.positive("sigma_eps", c.sigma_eps);
+    c.kappa = r.positive("kappa", c.kappa);
+    c.c_r = r.finite("c_r", c.c_r);
+    c.k_min = r.positive("k_min", c.k_min);
+    c.epsilon_min = r.positive("epsilon_min", c.epsilon_min);
+    c.initial_k = r.positive("initial_k", std::max(c.initial_k, c.k_min));
+    c.initial_epsilon = r.positive("initial_epsilon", std::max(c.initial_epsilon, c.epsilon_min));
+    if (r.has("log_law_u_star")) {
+      c.log_law_u_star = r.positive("log_law_u_star");
+      c.log_law_depth = r.positive("log_law_depth");
+    } else if (r.has("log_law_depth")) {
+      r.fail("log_law_depth", "needs log_law_u_star (the start of eq. 38)");
+    }
+    r.finish();
+    flow.turbulence = c;
+  }
   {
     TableReader r(*top.subtable("time"), "time", file);
     flow.time.end_time = r.positive("end");

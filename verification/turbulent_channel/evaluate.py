@@ -25,6 +25,7 @@ TABLES = {"ladder", "reynolds"}
 WINDOW = 2.0  # s: the last 2 s are judged
 KAPPA, C_R, C_MU = 0.41, 5.2, 0.09
 LOG_REGION = (30.0, 0.2)  # y+ above, y / H at most
+INFORMATION = ("u_star_volume", "k ratio (wall u*)", "epsilon ratio (wall u*)", "log-law error (wall u*)")
 
 
 def read_rows(path):
@@ -80,6 +81,8 @@ def measure(run, nu: float) -> dict:
     log_law = np.log(y_plus) / KAPPA + C_R
     in_log = (y_plus > LOG_REGION[0]) & (y_rows <= LOG_REGION[1] * H + 1e-9)
     u_plus = u_rows / u_star
+    u_wall = float(np.mean(wall_u[window]))
+    log_law_wall = np.log(y_rows * u_wall / nu) / KAPPA + C_R
     return {
         "u* / sqrt(F H)": float(np.mean(wall_u[window]) / u_star),
         "discrete force balance": float(abs(np.mean(wall_force[window]) / body - 1.0)),
@@ -89,6 +92,10 @@ def measure(run, nu: float) -> dict:
         "wall u* drift": float(abs(slope) * WINDOW / u_star),
         "y_plus": y_plus, "u_plus": u_plus, "k_plus": k_rows / u_star**2, "t": t, "wall_u": wall_u,
         "u_star_volume": float(np.sqrt(body / (2.0 * L)) / u_star), "first_y_plus": float(y_plus[0]),
+        # information: the near-wall ratios and the log law with the wall's own u_* instead of sqrt(F H)
+        "k ratio (wall u*)": float(k_rows[0] / (u_wall**2 / np.sqrt(C_MU))),
+        "epsilon ratio (wall u*)": float(eps_rows[0] / (u_wall**3 / (KAPPA * y_rows[0]))),
+        "log-law error (wall u*)": float(np.max(np.abs(u_rows[in_log] / u_wall - log_law_wall[in_log]) / log_law_wall[in_log])),
     }
 
 
@@ -119,7 +126,7 @@ def evaluate(case, ctx) -> CaseResult:
             measured[q][label] = Ladder(dr, [x[q] for x in m])
         for d, r, x in zip(dr, runs, m):
             rows.append([label, d, x["first_y_plus"], int(r.summary["n_particles"]), int(r.summary["n_steps"])]
-                        + [x[q] for q in quantities] + [x["u_star_volume"]] + cost_cells(r))
+                        + [x[q] for q in quantities] + [x[q] for q in INFORMATION] + cost_cells(r))
             ax_u.semilogx(x["y_plus"], x["u_plus"], "o", ms=4, label=f"{label}, dr = {d}")
             ax_k.semilogx(x["y_plus"], x["k_plus"], "o", ms=4, label=f"{label}, dr = {d}")
             ax_t.plot(x["t"], x["wall_u"], lw=0.8, label=f"{label}, dr = {d}")
@@ -141,8 +148,8 @@ def evaluate(case, ctx) -> CaseResult:
     fig.savefig(fig_path, dpi=110)
     plt.close(fig)
     table = Table("levels (means over the last 2 s; u_* of the volume: sqrt(F sum V gamma / 2 L) / sqrt(F H), what the "
-                  "force balance allows)",
-                  ["case", "dr", "first row y+", "particles", "steps"] + list(quantities) + ["u* of the volume"] + COST_COLUMNS,
+                  "force balance allows; the (wall u*) columns, information only: normalised by the wall's own u_*)",
+                  ["case", "dr", "first row y+", "particles", "steps"] + list(quantities) + list(INFORMATION) + COST_COLUMNS,
                   rows)
     runs = [r for g in groups for r in g[2]]
     return CaseResult(case.name, case.kind, case.claim, [],

@@ -165,7 +165,7 @@ constexpr SceneKey kKeys[] = {
     {"output.fields", "array of strings",
      "[\"velocity\", \"pressure\", \"gamma\", \"kind\", \"free_surface\"]",
      "velocity, pressure, gamma, kind, free_surface, volume", "",
-     "snapshot fields besides position and id (and temperature, always when on)"},
+     "snapshot fields besides position and id (and temperature, k, epsilon, always when on)"},
     {"output.sort_interval", "integer", "20", "[1, 1000000000]", "1",
      "steps between re-sorting the particles by cell"},
     {"initial", "table", "{}", "", "", "the initial state"},

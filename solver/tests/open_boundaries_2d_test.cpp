@@ -358,6 +358,8 @@ TEST(OpenBoundaries2D, CharacteristicOpeningNeedsGravityAlongTheOpening) {
   EXPECT_NE(message(Vec2::Zero()).find("'outlet', condition = \"characteristic\" needs gravity"), std::string::npos)
       << message(Vec2::Zero());
   EXPECT_NE(message(Vec2(3.0, -9.0)).find("needs an opening along gravity"), std::string::npos) << message(Vec2(3.0, -9.0));
+}
+
 // Eq. (15) with N_sv = 2, each vertex's half segments at its own velocity: on a profile linear in
 // y, u = -a y e_x through the opening x = 1 (inward), the open vertex at y_j takes a y_j dr, the
 // flux of the particle row it feeds (rows at y = j dr, dr apart), and the opening as a whole the

@@ -166,12 +166,22 @@ TEST(Temperature2D, DirichletWallHoldsBothItsEndVerticesWhoeverOwnsThem) {
     if (p.kind[a] == ParticleKind::free) continue;
     const Vec2 x = p.position[a];
     const auto at = [&](double cx, double cy) { return (x - Vec2(cx, cy)).norm() < 1e-9; };
-    if (at(0, 0)) EXPECT_EQ(p.temperature[a], 1.0) << "hot wall's lower end, owned by the adiabatic bottom";
-    if (at(1, 0)) EXPECT_EQ(p.temperature[a], 0.0) << "cold wall's lower end";
-    if (at(1, 1)) EXPECT_EQ(p.temperature[a], 1.5) << "cold (0) meets top (3): the mean";
-    if (at(0, 1)) EXPECT_EQ(p.temperature[a], 2.0) << "top (3) meets hot (1): the mean";
+    if (at(0, 0)) {
+      EXPECT_EQ(p.temperature[a], 1.0) << "hot wall's lower end, owned by the adiabatic bottom";
+    }
+    if (at(1, 0)) {
+      EXPECT_EQ(p.temperature[a], 0.0) << "cold wall's lower end";
+    }
+    if (at(1, 1)) {
+      EXPECT_EQ(p.temperature[a], 1.5) << "cold (0) meets top (3): the mean";
+    }
+    if (at(0, 1)) {
+      EXPECT_EQ(p.temperature[a], 2.0) << "top (3) meets hot (1): the mean";
+    }
     corners += at(0, 0) + at(1, 0) + at(1, 1) + at(0, 1);
-    if (!at(0, 0) && !at(1, 0) && std::abs(x.y()) < 1e-9) EXPECT_NEAR(p.temperature[a], 0.5, 1e-12) << "bottom: the fluid's mean";
+    if (!at(0, 0) && !at(1, 0) && std::abs(x.y()) < 1e-9) {
+      EXPECT_NEAR(p.temperature[a], 0.5, 1e-12) << "bottom: the fluid's mean";
+    }
   }
   EXPECT_EQ(corners, 4);
 }

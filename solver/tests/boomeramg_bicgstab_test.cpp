@@ -3,6 +3,7 @@
 // Jacobi's grows like the square root of the size), its setup is reused and rebuilt by the rule,
 // and a flow run with it matches the Jacobi run to the effect of the solver tolerance.
 #include "boomeramg_bicgstab.hpp"
+#include "test_dirs.hpp"
 
 #include <gtest/gtest.h>
 
@@ -232,8 +233,7 @@ TEST(BoomerAmgBicgstab, AutomaticChoiceIsJacobiBelowTheSizeAndBoomerAmgFromIt) {
 
 TEST(BoomerAmgBicgstab, FlowRunMatchesTheJacobiRunToTheSolverTolerance) {
   const auto run = [](const std::string& preconditioner) {
-    const auto dir = std::filesystem::temp_directory_path() / ("sluice_test_amg_" + preconditioner);
-    std::filesystem::remove_all(dir);
+    const auto dir = fresh_test_dir("sluice_test_amg_", preconditioner);
     const auto scene =
         parse_scene(kChannel, "channel.toml",
                     {"pressure.preconditioner=\"" + preconditioner + "\"", "time.end=0.3"});

@@ -1,6 +1,7 @@
 // The energy budget of diagnostics.csv (energy_budget.hpp) closes every step, it shows what the
 // shifting adds to still water, and the output schedule does not change the flow.
 #include "energy_budget.hpp"
+#include "test_dirs.hpp"
 
 #include <gtest/gtest.h>
 
@@ -20,9 +21,7 @@ namespace sluice {
 namespace {
 
 std::filesystem::path fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("sluice_energy_" + name);
-  std::filesystem::remove_all(dir);
-  return dir;
+  return fresh_test_dir("sluice_energy_", name);
 }
 
 // diagnostics.csv as columns by name

@@ -1,6 +1,7 @@
 // Flow runs end to end: a periodic body-force channel reaches the Poiseuille profile, a resumed
 // run reproduces the uninterrupted one bit for bit, and a diverging run stops with its cause.
 #include "flow_run_2d.hpp"
+#include "test_dirs.hpp"
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
@@ -25,9 +26,7 @@ namespace sluice {
 namespace {
 
 std::filesystem::path fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("sluice_test_" + name);
-  std::filesystem::remove_all(dir);
-  return dir;
+  return fresh_test_dir("sluice_test_", name);
 }
 
 // The data rows of a CSV time series (its header skipped), as numbers.
@@ -283,8 +282,7 @@ TEST(FlowRun2D, ResumedRunWithARadiativeOutletReproducesTheUninterruptedOne) {
   expect_restart_reproduces(with_radiative_outlet(kOpenChannel), "radiative");
   // The state moved away from p_s^0 = 0 (else restoring it would prove nothing): the inflow
   // raises the channel's pressure and the outlet relaxes towards it.
-  const auto c = read_checkpoint(std::filesystem::temp_directory_path() /
-                                 "sluice_test_radiative_whole" / "checkpoint.h5");
+  const auto c = read_checkpoint(test_dir("sluice_test_", "radiative_whole") / "checkpoint.h5");
   int n_state = 0;
   for (const auto& [name, value] : c.scalars) {
     if (!name.starts_with("radiative_pressure_")) continue;

@@ -4,6 +4,7 @@
 // mean of eq. (38), the wall function's stress received by the fluid, and the momentum balance of a
 // log-law layer.
 #include "k_epsilon_2d.hpp"
+#include "test_dirs.hpp"
 
 #include <gtest/gtest.h>
 
@@ -249,9 +250,7 @@ TEST(KEpsilon2D, LogLawStartAndEddyViscosity) {
 }
 
 std::filesystem::path fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("sluice_test_" + name);
-  std::filesystem::remove_all(dir);
-  return dir;
+  return fresh_test_dir("sluice_test_", name);
 }
 
 // The turbulent channel of verification/turbulent_channel, short.

@@ -1,6 +1,7 @@
 // The run summary: whole JSON or the previous file, never a torn or empty one; bytes that are
 // not UTF-8 do not stop it; a bad --out is an InputError naming it.
 #include "run_summary.hpp"
+#include "test_dirs.hpp"
 
 #include <gtest/gtest.h>
 
@@ -16,8 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path fresh_dir(const std::string& name) {
-  const auto dir = fs::temp_directory_path() / ("sluice_summary_" + name);
-  fs::remove_all(dir);
+  const auto dir = fresh_test_dir("sluice_summary_", name);
   fs::create_directories(dir);
   return dir;
 }

@@ -5,6 +5,7 @@
 // (a restart bit for bit, an inlet's temperature carried in, a heated channel that warms by its
 // flux).
 #include "temperature_2d.hpp"
+#include "test_dirs.hpp"
 
 #include <gtest/gtest.h>
 
@@ -218,9 +219,7 @@ TEST(Temperature2D, MeanGradientAddsMinusGDotV) {
 }
 
 std::filesystem::path fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("sluice_test_" + name);
-  std::filesystem::remove_all(dir);
-  return dir;
+  return fresh_test_dir("sluice_test_", name);
 }
 
 // The periodic Poiseuille channel of test_scenes.hpp with the bottom heated, the top adiabatic and

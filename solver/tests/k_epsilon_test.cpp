@@ -202,7 +202,9 @@ TEST(WallFunction, Eq38Profiles) {
 // the report's shear velocity is u_* to round-off (the scale c_s at work), and the first row's
 // wall-function u_* is u_* too.
 TEST(KEpsilon2D, WallFunctionGivesTheFluidTheLogLawStress) {
-  const double dr = 0.1, height = 2.0, nu = 1e-3, u_star = 1.0;
+  // u_* != 1, so that u_*^2 and u_* differ (with u_* = 1 a stress of u_* passed); y+ = 500 at the
+  // first row, in the log region
+  const double dr = 0.1, height = 2.0, nu = 1e-5, u_star = 0.05;
   auto d = channel(dr, height);
   TurbulenceSpec c;
   KEpsilon2D model(d, c, FluidProperties{1000.0, nu, Vec2::Zero()}, dr);

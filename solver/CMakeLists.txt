@@ -160,6 +160,7 @@ add_executable(sluice_unit_tests
   tests/temperature_2d_test.cpp
   tests/probes_2d_test.cpp
   tests/k_epsilon_test.cpp
+  tests/velocity_filter_test.cpp
 )
 # The tests reach into every module, and read HDF5, TOML and JSON files themselves.
 target_link_libraries(sluice_unit_tests PRIVATE sluice_app sluice_physics sluice_probes sluice_summary

@@ -43,8 +43,8 @@ std::map<std::string, std::vector<double>> read_columns(const std::filesystem::p
 }
 
 const char* const kTerms[] = {"work_viscous",     "work_body_force",     "work_pressure",
-                              "energy_safeguard", "potential_advection", "potential_shifting",
-                              "energy_openings"};
+                              "energy_safeguard", "energy_filter",     "potential_advection",
+                              "potential_shifting", "energy_openings"};
 
 // A column of water 0.5 wide and 1 high collapsing in a 2 x 1.5 tank. Bounds: no particle faster
 // than the front of Ritter's dry-bed solution, 2 sqrt(g H) = 6.26 m/s, none above the column's top.

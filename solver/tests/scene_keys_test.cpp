@@ -89,6 +89,9 @@ warm_start = true
 [shifting]
 coefficient = 2.0
 surface = "frozen"
+[velocity_filter]
+coefficient = 0.1
+region = "everywhere"
 [output]
 interval = 0.05
 checkpoint_interval = 0.0

@@ -183,6 +183,7 @@ std::vector<CsvColumn> diagnostics_row(const DiagnosticsState& s, const StepRepo
           {"work_body_force", e.work_body_force, 17, "J/m"},
           {"work_pressure", e.work_pressure, 17, "J/m"},
           {"energy_safeguard", e.safeguard, 17, "J/m"},
+          {"energy_filter", e.filter, 17, "J/m"},
           {"potential_advection", e.potential_advection, 17, "J/m"},
           {"potential_shifting", e.potential_shifting, 17, "J/m"},
           {"energy_openings", e.openings, 17, "J/m"}};

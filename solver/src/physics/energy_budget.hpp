@@ -1,7 +1,7 @@
 // The mechanical energy budget of one projection step (free particles only): kinetic energy
 // E_k = sum_a rho V_a |u_a|^2 / 2 and potential energy E_p = -sum_a rho V_a g . r_a, and what each
 // stage of the step adds to them. The stages change either the velocities (viscous prediction, body
-// force, pressure correction, the wall safeguard) or the positions (advection, shifting), or the
+// force, pressure correction, the velocity filter, the wall safeguard) or the positions (advection, shifting), or the
 // particle set (openings), so
 //   (E_k + E_p)^{n+1} - (E_k + E_p)^n = sum of the terms below
 // to round-off. In the continuum the body-force work and the potential lost by advection cancel and
@@ -22,6 +22,7 @@ struct EnergyBudget {
   double work_body_force = 0.0;      // E_k(v~) - E_k(u + dt nu L{u})
   double work_pressure = 0.0;        // E_k(v~ - dt/rho G{p}) - E_k(v~)
   double safeguard = 0.0;            // kinetic energy the wall safeguard removed (<= 0)
+  double filter = 0.0;               // kinetic energy the velocity filter removed (<= 0)
   double potential_advection = 0.0;  // E_p change by r += dt u
   double potential_shifting = 0.0;   // E_p change by the shifting displacement
   double openings = 0.0;             // E_k + E_p of particles created minus removed at openings

@@ -11,6 +11,7 @@
 #include "neighbour_list.hpp"
 #include "ppe_assembly_2d.hpp"
 #include "usaw_operators.hpp"
+#include "velocity_filter.hpp"
 #include "viscous_term_2d.hpp"
 
 namespace sluice {
@@ -326,6 +327,17 @@ void ProjectionStep2D::correct_velocity(double dt, EnergyBudget& energy) {
   energy.kinetic = after_pressure;
 }
 
+// Stage 5b: the velocity filter (velocity_filter.hpp) where the scene asks for it, and the kinetic
+// energy it removes.
+void ProjectionStep2D::filter_velocities(EnergyBudget& energy) {
+  if (flow_.velocity_filter.coefficient == 0.0) return;
+  auto& p = disc_.particles;
+  sluice::filter_velocities<2>(disc_.view(), p, p.velocity, flow_.velocity_filter, filter_weight_work_, filter_change_work_);
+  const double after_filter = kinetic_energy<2>(p, p.velocity, flow_.fluid.rho);
+  energy.filter = after_filter - energy.kinetic;
+  energy.kinetic = after_filter;
+}
+
 // The wall safeguard (below) on every free particle within dr/2 of a wall, and the kinetic energy
 // it removes.
 int ProjectionStep2D::keep_off_the_walls(EnergyBudget& energy) {
@@ -528,6 +540,7 @@ StepReport ProjectionStep2D::advance(double dt, std::int64_t step, double time) 
   project_pressure(dt, step, report);                       // stage 4, eqs (14), (27)-(29)
   clock.lap();                                              // (stage 4 times itself)
   correct_velocity(dt, energy);                             // stage 5, eq. (5) or (9)
+  filter_velocities(energy);                                // stage 5b, a scene option
   report.n_held_off_walls = keep_off_the_walls(energy);     // the wall safeguard
   check_finite(step);
   advect_and_shift(dt, energy);                             // stage 6

@@ -17,6 +17,8 @@
 //      the assembly in ppe_assembly_2d.hpp);
 //   5. correction v = v~ - dt/rho G{p}: G+ (eq. 5) in the paper, G- renormalised by default here
 //      (see PressureGradient in flow_spec.hpp);
+//   5b. where the scene asks for it, the velocity filter u_a += eps sum_b phi_ab V_b w_ab (u_b - u_a)
+//       (velocity_filter.hpp), which stabilises free surfaces at low viscosity;
 //      within dr/2 of a wall the velocity into it is removed (a counted safeguard);
 //   6. advection r += dt v, plus Fickian shifting (Lind et al. 2012) with the USAW concentration
 //      gradient sum_b V_b grad w_ab - grad gamma_a, which vanishes on a uniform lattice at a wall
@@ -111,6 +113,7 @@ class ProjectionStep2D {
   void project_pressure(double dt, std::int64_t step, StepReport& report);
   SolveReport solve_pressure(double dt, StageSeconds& seconds);
   void correct_velocity(double dt, EnergyBudget& energy);
+  void filter_velocities(EnergyBudget& energy);
   int keep_off_the_walls(EnergyBudget& energy);  // returns how many particles it held
   bool keep_off_the_walls(std::size_t a);
   // moving_only: only the walls that move (BoundaryMesh2D::segment_wall_velocity not zero)
@@ -136,6 +139,8 @@ class ProjectionStep2D {
   PressurePoissonSystem ppe_;  // reused from step to step
   std::vector<Vec2> previous_pressure_gradient_;  // G{p^n} for the consistent Laplacian
   std::vector<Vec2> shift_work_, deficit_work_;  // the shifting's, kept: no allocation per step
+  std::vector<double> filter_weight_work_;       // the velocity filter's
+  std::vector<Vec2> filter_change_work_;
   std::vector<Mat<2>> inverse_moment_;  // M_a^-1 of the renormalised gradient, this step's positions
 };
 

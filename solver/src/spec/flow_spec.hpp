@@ -70,6 +70,17 @@ struct ShiftingOptions {
   ShiftingSurface surface = ShiftingSurface::tangential;
 };
 
+// Where the velocity filter (velocity_filter.hpp) acts: on the pairs of the free-surface layer
+// (a flagged particle and its free neighbours) or on every pair of free particles.
+enum class VelocityFilterRegion { surface_layer, everywhere };
+
+// The velocity filter of stage 5b, a scene option that stabilises free surfaces at low viscosity
+// (issue 10; verification/hydrostatic_tank/README.md): u_a += eps sum_b phi_ab V_b w_ab (u_b - u_a).
+struct VelocityFilterOptions {
+  double coefficient = 0.0;  // eps per step; 0 switches it off
+  VelocityFilterRegion region = VelocityFilterRegion::surface_layer;
+};
+
 struct OutputOptions {
   double interval = 0.1;          // snapshots, probes
   bool probe_every_step = false;  // probes after every step too: time averages of noisy fields
@@ -135,6 +146,7 @@ struct FlowSpec {
   TimeStepping time;
   PressureOptions pressure;
   ShiftingOptions shifting;
+  VelocityFilterOptions velocity_filter;
   OutputOptions output;
   InitialState initial;
   std::vector<ProbeSpec> probes;

@@ -678,6 +678,20 @@ FlowSpec read_flow(toml::table& root, TableReader& top, const std::string& file)
     r.finish();
   }
   {
+    TableReader r(top.subtable_or_empty("velocity_filter"), "velocity_filter", file);
+    flow.velocity_filter.coefficient = r.non_negative("coefficient", 0.0);
+    // eps <= 1 / max_a sum_b V_b w_ab never adds energy (velocity_filter.hpp); 0.5 keeps that with
+    // a margin for compacted particles (the sum reaches about 1 there).
+    if (flow.velocity_filter.coefficient > 0.5) {
+      r.fail("coefficient", "= " + format_number(flow.velocity_filter.coefficient) +
+                                " must be <= 0.5 (above it the filter can add kinetic energy)");
+    }
+    flow.velocity_filter.region = one_of<VelocityFilterRegion>(
+        r, "region", "surface_layer",
+        {{"surface_layer", VelocityFilterRegion::surface_layer}, {"everywhere", VelocityFilterRegion::everywhere}});
+    r.finish();
+  }
+  {
     TableReader r(top.subtable_or_empty("output"), "output", file);
     flow.output.interval = r.positive("interval", flow.time.end_time / 10.0);
     flow.output.checkpoint_interval = r.non_negative("checkpoint_interval", 0.0);

@@ -94,6 +94,7 @@ add_library(sluice_physics
   src/physics/projection_step_2d.cpp
   src/physics/temperature_2d.cpp
   src/physics/k_epsilon_2d.cpp
+  src/physics/implicit_viscous_2d.cpp
 )
 target_include_directories(sluice_physics PUBLIC src/physics)
 target_link_libraries(sluice_physics PUBLIC sluice_operators sluice_linear sluice_spec)
@@ -160,6 +161,7 @@ add_executable(sluice_unit_tests
   tests/temperature_2d_test.cpp
   tests/probes_2d_test.cpp
   tests/k_epsilon_test.cpp
+  tests/implicit_viscous_2d_test.cpp
 )
 # The tests reach into every module, and read HDF5, TOML and JSON files themselves.
 target_link_libraries(sluice_unit_tests PRIVATE sluice_app sluice_physics sluice_probes sluice_summary

@@ -72,6 +72,7 @@ cfl = 0.2
 viscous = 0.125
 force = 0.25
 dt_max = 0.01
+viscous_step = "explicit"
 [pressure]
 solver = "bicgstab"
 preconditioner = "jacobi"

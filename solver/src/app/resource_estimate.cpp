@@ -119,8 +119,11 @@ ResourceEstimate estimate_resources(const Scene& scene) {
     speed = std::max(speed, std::abs(line.opening.speed));
     for (const auto& entry : line.opening.speed_table) speed = std::max(speed, std::abs(entry.y()));
   }
-  double dt = std::min(
-      {flow.time.viscous * h * h / flow.fluid.nu, flow.time.dt_max, flow.output.interval, end});
+  // the viscous limit only with the explicit viscous step
+  const double viscous_dt = flow.time.viscous_step == ViscousStep::explicit_step
+                                ? flow.time.viscous * h * h / flow.fluid.nu
+                                : std::numeric_limits<double>::infinity();
+  double dt = std::min({viscous_dt, flow.time.dt_max, flow.output.interval, end});
   if (speed > 0.0) dt = std::min(dt, flow.time.cfl * h / speed);
   const double g = flow.fluid.gravity.norm();
   if (g > 0.0) dt = std::min(dt, flow.time.force * std::sqrt(h / g));

@@ -49,6 +49,9 @@ ProjectionStep2D::ProjectionStep2D(UsawDiscretisation2D& disc, const FlowSpec& f
     any_moving_wall_ = any_moving_wall_ || u != Vec2::Zero();
   if (flow.temperature) temperature_.emplace(disc, *flow.temperature, std::move(thermal), dr);
   if (flow.turbulence) turbulence_.emplace(disc, *flow.turbulence, flow.fluid, dr);
+  if (flow.time.viscous_step == ViscousStep::implicit_step) {
+    viscous_solver_ = make_linear_solver(implicit_viscous_solver_options());
+  }
 }
 
 double ProjectionStep2D::allowed_dt() const {
@@ -57,11 +60,13 @@ double ProjectionStep2D::allowed_dt() const {
   double u_max = 0.0;
   for (std::size_t a = 0; a < p.size(); ++a) u_max = std::max(u_max, p.velocity[a].norm());
   const auto& t = flow_.time;
-  // the explicit diffusion of momentum and, with temperature, of heat
-  double diffusivity = temperature_ ? std::max(flow_.fluid.nu, flow_.temperature->diffusivity) : flow_.fluid.nu;
+  // the explicit diffusion of momentum (not with the implicit viscous step) and, with
+  // temperature, of heat
+  const double momentum_diffusivity = viscous_solver_ ? 0.0 : flow_.fluid.nu;
+  double diffusivity = temperature_ ? std::max(momentum_diffusivity, flow_.temperature->diffusivity) : momentum_diffusivity;
   // with k-epsilon, the eddy viscosity too (nu + nu_T; nu_T / sigma_k <= nu_T with Table 1)
   if (turbulence_ && p.has_turbulence) diffusivity = std::max(diffusivity, flow_.fluid.nu + turbulence_->max_eddy_viscosity());
-  double dt = std::min(t.dt_max, t.viscous * h * h / diffusivity);
+  double dt = diffusivity > 0.0 ? std::min(t.dt_max, t.viscous * h * h / diffusivity) : t.dt_max;
   if (u_max > 0.0) dt = std::min(dt, t.cfl * h / u_max);
   const double g = flow_.fluid.gravity.norm();
   if (g > 0.0) dt = std::min(dt, t.force * std::sqrt(h / g));
@@ -175,10 +180,11 @@ void ProjectionStep2D::invert_gradient_moments() {
 // u_s the wall's velocity (viscous_term_2d.hpp).
 // The budget's viscous and body-force work; energy.kinetic follows E_k through the velocity
 // stages (E_k^n on entry here, E_k^{n+1} after the last).
-void ProjectionStep2D::predict_velocity(double dt, EnergyBudget& energy) {
+void ProjectionStep2D::predict_velocity(double dt, std::int64_t step, StepReport& report) {
   auto& p = disc_.particles;
+  EnergyBudget& energy = report.energy;
   energy.kinetic = kinetic_energy<2>(p, p.velocity, flow_.fluid.rho);
-  predict_free_and_vertex_velocities(dt);
+  predict_free_and_vertex_velocities(dt, step, report);
   energy.work_viscous = kinetic_energy_change<2>(p, p.velocity, viscous_increment_, flow_.fluid.rho);
   const double predicted = kinetic_energy<2>(p, predicted_, flow_.fluid.rho);
   energy.work_body_force = predicted - (energy.kinetic + energy.work_viscous);
@@ -191,7 +197,25 @@ Vec2 ProjectionStep2D::body_force_increment(double dt, std::size_t a) const {
   return temperature_ ? Vec2(dt * temperature_->buoyancy_factor(a) * g) : Vec2(dt * g);
 }
 
-void ProjectionStep2D::predict_free_and_vertex_velocities(double dt) {
+// The implicit viscous step: predicted_ holds v^n + dt f on the free particles on entry, and
+// v~ = (I - dt nu L)^-1 (v^n + dt f) on exit, warm-started from v^n (implicit_viscous_2d.hpp);
+// viscous_increment_ = v~ - (v^n + dt f) for the energy budget.
+void ProjectionStep2D::solve_viscous_implicitly(double dt, std::int64_t step, StepReport& report) {
+  const auto& p = disc_.particles;
+  assemble_implicit_viscous_2d(disc_, p.velocity, predicted_, flow_.fluid.nu, dt, dr_, viscous_system_);
+  viscous_solution_.assign(p.velocity.begin(), p.velocity.end());
+  report.viscous = solve_implicit_viscous_2d(*viscous_solver_, viscous_system_, viscous_solution_);
+  if (!report.viscous.converged) {
+    throw RunFailure("implicit viscous solve failed at step " + std::to_string(step) + ": " + report.viscous.message);
+  }
+  for (std::size_t a = 0; a < p.size(); ++a) {
+    if (!is_free(p, a)) continue;
+    viscous_increment_[a] = viscous_solution_[a] - predicted_[a];
+    predicted_[a] = viscous_solution_[a];
+  }
+}
+
+void ProjectionStep2D::predict_free_and_vertex_velocities(double dt, std::int64_t step, StepReport& report) {
   auto& p = disc_.particles;
   const auto view = disc_.view();
   const double nu = flow_.fluid.nu;
@@ -213,7 +237,9 @@ void ProjectionStep2D::predict_free_and_vertex_velocities(double dt) {
       }
       continue;
     }
-    if (turbulence_) {
+    if (viscous_solver_) {
+      // the implicit step solves for the viscous part below; v^n + dt f here
+    } else if (turbulence_) {
       viscous_increment_[a] = dt * turbulence_->viscous_acceleration(p.velocity, a);  // L{nu + nu_T, u}
     } else {
       const Vec2 lap = velocity_laplacian_2d(disc_, p.velocity, a, dr_);  // eqs (12), (20), (21)
@@ -221,6 +247,7 @@ void ProjectionStep2D::predict_free_and_vertex_velocities(double dt) {
     }
     predicted_[a] = p.velocity[a] + viscous_increment_[a] + body_force_increment(dt, a);
   }
+  if (viscous_solver_) solve_viscous_implicitly(dt, step, report);
   if (open_.any() && flow_.pressure.inflow_neumann) {
     // A velocity-opening vertex carries the fluid's predicted velocity, as a wall vertex carries
     // dt g: the inflow then enters through (dp/dn)_s = rho/dt (v~_s - u_s) . n_s (stage 4), the
@@ -520,7 +547,7 @@ StepReport ProjectionStep2D::advance(double dt, std::int64_t step, double time) 
     turbulence_->advance(dt, temperature_ ? flow_.temperature->expansion : 0.0);
     report.turbulence = turbulence_->report(disc_.particles.velocity);
   }
-  predict_velocity(dt, energy);                             // stage 2, eqs (13), (20), (21)
+  predict_velocity(dt, step, report);                       // stage 2, eqs (13), (20), (21)
   if (temperature_) report.heat = temperature_->advance(dt);  // stage 2b, eq. (13) sixth line
   report.n_free_surface = detect_free_surface();            // stage 3
   if (open_.any()) open_.update_pressure_conditions(dt);    // stage 3b, eqs (23)-(26)

@@ -4,7 +4,8 @@
 //   1b. dry vertex particles (above a free surface) leave the sums for the step;
 //   2. viscous prediction  v~ = v + dt (L{nu, u} + g), no-slip walls through the vertex values
 //      and the wall shear (du/dn)_as = (u_a - u_s) / dr_as (eqs 20, 21); with temperature the
-//      body force is Boussinesq's g (1 - beta (T^n - T_0)) (eq. 13, third line);
+//      body force is Boussinesq's g (1 - beta (T^n - T_0)) (eq. 13, third line); with
+//      time.viscous_step = "implicit" (I - dt nu L) v~ = v + dt g instead (implicit_viscous_2d.hpp);
 //   2a. with k-epsilon (k_epsilon_2d.hpp): k, epsilon to n+1 from u^n (eq. 13, first two lines),
 //       then nu_T^{n+1}; the prediction's viscous term is L{nu + nu_T, u} with the wall function;
 //   2b. temperature T^{n+1} = T^n + dt kappa L{T^n} (eq. 13, sixth line; temperature_2d.hpp);
@@ -35,6 +36,7 @@
 
 #include "energy_budget.hpp"
 #include "flow_spec.hpp"
+#include "implicit_viscous_2d.hpp"
 #include "k_epsilon_2d.hpp"
 #include "linear_solver.hpp"
 #include "open_boundaries_2d.hpp"
@@ -62,6 +64,7 @@ struct StepReport {
   StageSeconds seconds;
   HeatReport heat;  // scenes with temperature
   TurbulenceReport turbulence;  // scenes with k-epsilon
+  SolveReport viscous;  // the implicit viscous step's two solves (time.viscous_step = "implicit")
 };
 
 class ProjectionStep2D {
@@ -104,8 +107,9 @@ class ProjectionStep2D {
   std::vector<double> segment_pressures() const;
   Vec2 pressure_gradient(PressureGradient kind, std::span<const double> p_s, std::size_t a) const;
   void invert_gradient_moments();
-  void predict_velocity(double dt, EnergyBudget& energy);
-  void predict_free_and_vertex_velocities(double dt);
+  void predict_velocity(double dt, std::int64_t step, StepReport& report);
+  void predict_free_and_vertex_velocities(double dt, std::int64_t step, StepReport& report);
+  void solve_viscous_implicitly(double dt, std::int64_t step, StepReport& report);
   Vec2 body_force_increment(double dt, std::size_t a) const;
   int detect_free_surface();
   void project_pressure(double dt, std::int64_t step, StepReport& report);
@@ -127,6 +131,9 @@ class ProjectionStep2D {
   double previous_dt_ = 0.0;  // 0: no step yet
   bool any_moving_wall_ = false;  // a wall of the scene slides (boundary_spec.hpp)
   std::unique_ptr<LinearSolver> linear_solver_;
+  std::unique_ptr<LinearSolver> viscous_solver_;  // time.viscous_step = "implicit" only
+  ImplicitViscousSystem viscous_system_;          // reused from step to step
+  std::vector<Vec2> viscous_solution_;
   OpenBoundaries2D open_;
   std::optional<Temperature2D> temperature_;
   std::optional<KEpsilon2D> turbulence_;

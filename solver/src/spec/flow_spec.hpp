@@ -19,14 +19,20 @@ struct FluidProperties {
   Vec2 gravity = Vec2(0.0, -9.81);
 };
 
+// The viscous part of the prediction: explicit (forward Euler, v~ = v + dt (nu L{v} + f), the
+// seed's), or implicit (backward Euler, (I - dt nu L) v~ = v + dt f, physics/implicit_viscous_2d.hpp),
+// which drops the viscous limit of dt (the CFL and force limits stay).
+enum class ViscousStep { explicit_step, implicit_step };
+
 // Time-step rule (Violeau & Leroy 2015): dt = min(cfl h / |u|max, viscous h^2 / nu,
-// force sqrt(h / |g|), dt_max).
+// force sqrt(h / |g|), dt_max); the viscous term only with the explicit viscous step.
 struct TimeStepping {
   double end_time = 0.0;
   double cfl = 0.2;
   double viscous = 0.125;
   double force = 0.25;
   double dt_max = std::numeric_limits<double>::infinity();
+  ViscousStep viscous_step = ViscousStep::explicit_step;
 };
 
 // The pressure gradient of the correction step. The seed paper uses G+ (eq. 5, antisymmetric and

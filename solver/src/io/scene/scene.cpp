@@ -634,6 +634,13 @@ FlowSpec read_flow(toml::table& root, TableReader& top, const std::string& file)
     flow.time.viscous = r.positive("viscous", 0.125);
     flow.time.force = r.positive("force", 0.25);
     if (r.has("dt_max")) flow.time.dt_max = r.positive("dt_max");
+    flow.time.viscous_step = one_of<ViscousStep>(r, "viscous_step", "explicit",
+                                                 {{"explicit", ViscousStep::explicit_step},
+                                                  {"implicit", ViscousStep::implicit_step}});
+    if (flow.time.viscous_step == ViscousStep::implicit_step && flow.turbulence) {
+      r.fail("viscous_step", "= \"implicit\" is not available with [turbulence] (the k-epsilon "
+                             "viscous term stays explicit)");
+    }
     if (flow.time.cfl > 1.0) r.fail("cfl", "= " + format_number(flow.time.cfl) + " must be <= 1");
     r.finish();
   }

@@ -96,6 +96,8 @@ constexpr SceneKey kKeys[] = {
     {"time.viscous", "number", "0.125", "> 0", "1", "dt <= viscous h^2 / max(nu, kappa)"},
     {"time.force", "number", "0.25", "> 0", "1", "dt <= force sqrt(h / |g|)"},
     {"time.dt_max", "number", "none", "> 0", "s", "dt <= dt_max"},
+    {"time.viscous_step", "string", "\"explicit\"", "explicit, implicit", "",
+     "the viscous term: explicit, or implicit (backward Euler, a linear solve per component; no viscous limit on dt)"},
     {"fluid_properties", "table", "required", "", "", "fluid and body force (flow scenes)"},
     {"fluid_properties.rho", "number", "1000.0", "> 0", "kg/m^3", "density"},
     {"fluid_properties.nu", "number", "required", "> 0", "m^2/s", "kinematic viscosity"},

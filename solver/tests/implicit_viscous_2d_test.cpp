@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -16,6 +17,8 @@
 #include "flow_run_2d.hpp"
 #include "input_error.hpp"
 #include "lattice_fill_2d.hpp"
+#include "projection_step_2d.hpp"
+#include "resource_estimate.hpp"
 #include "scene.hpp"
 #include "test_dirs.hpp"
 #include "test_scenes.hpp"
@@ -216,6 +219,35 @@ TEST(ImplicitViscous2D, TheSceneKeyIsReadAndRefusedWithKEpsilon) {
   const std::string turbulent = error_of(kChannel + "[turbulence]\nmodel = \"k-epsilon\"\n", {"time.viscous_step=\"implicit\""});
   EXPECT_NE(turbulent.find("'time.viscous_step'"), std::string::npos) << turbulent;
   EXPECT_NE(turbulent.find("turbulence"), std::string::npos) << turbulent;
+}
+
+TEST(ImplicitViscous2D, TheTimeStepLosesOnlyTheViscousLimit) {
+  // At rest (no CFL limit) with g = 0.8 along x, h = 0.1: force 0.25 sqrt(h / g) = 0.0884 s,
+  // viscous 0.125 h^2 / nu = 0.0125 s at nu = 0.1.
+  auto d = channel(0.0, 0.0);
+  FlowSpec flow;
+  flow.fluid.nu = 0.1;
+  flow.fluid.gravity = Vec2(0.8, 0.0);
+  const double h = 2.0 * kDr, viscous = 0.125 * h * h / 0.1, force = 0.25 * std::sqrt(h / 0.8);
+  EXPECT_DOUBLE_EQ(ProjectionStep2D(d, flow, kDr).allowed_dt(), viscous);
+  flow.time.viscous_step = ViscousStep::implicit_step;
+  EXPECT_DOUBLE_EQ(ProjectionStep2D(d, flow, kDr).allowed_dt(), force);
+  flow.time.dt_max = 0.01;
+  EXPECT_DOUBLE_EQ(ProjectionStep2D(d, flow, kDr).allowed_dt(), 0.01);
+  flow.time.dt_max = std::numeric_limits<double>::infinity();
+  // with temperature the explicit heat equation keeps its limit on kappa
+  TemperatureSpec heat;
+  heat.diffusivity = 0.05;
+  flow.temperature = heat;
+  EXPECT_DOUBLE_EQ(ProjectionStep2D(d, flow, kDr, std::vector<ThermalBoundarySpec>(2)).allowed_dt(),
+                   0.125 * h * h / 0.05);
+}
+
+TEST(ImplicitViscous2D, TheResourceEstimateDropsTheViscousLimitToo) {
+  // kChannel: h = 0.2, nu = 0.1, g = 0.8, output every 0.25 s: viscous 0.05 s, force 0.125 s.
+  EXPECT_DOUBLE_EQ(estimate_resources(parse_scene(kChannel, "c.toml")).first_dt, 0.125 * 0.04 / 0.1);
+  EXPECT_DOUBLE_EQ(estimate_resources(parse_scene(kChannel, "c.toml", {"time.viscous_step=\"implicit\""})).first_dt,
+                   0.25 * std::sqrt(0.2 / 0.8));
 }
 
 nlohmann::json summary_of(const std::filesystem::path& dir) {

@@ -52,6 +52,11 @@ add_library(sluice_geometry
   src/geometry/boundary_mesh_2d.cpp
   src/geometry/gamma_2d.cpp
   src/geometry/lattice_fill_2d.cpp
+  src/geometry/boundary_mesh_3d.cpp
+  src/geometry/surface_shapes_3d.cpp
+  src/geometry/surface_readers.cpp
+  src/geometry/gamma_3d.cpp
+  src/geometry/lattice_fill_3d.cpp
 )
 target_include_directories(sluice_geometry PUBLIC src/geometry)
 target_link_libraries(sluice_geometry PUBLIC sluice_spec PRIVATE sluice_neighbours)
@@ -160,6 +165,10 @@ add_executable(sluice_unit_tests
   tests/temperature_2d_test.cpp
   tests/probes_2d_test.cpp
   tests/k_epsilon_test.cpp
+  tests/boundary_mesh_3d_test.cpp
+  tests/surface_readers_test.cpp
+  tests/gamma_3d_test.cpp
+  tests/lattice_fill_3d_test.cpp
 )
 # The tests reach into every module, and read HDF5, TOML and JSON files themselves.
 target_link_libraries(sluice_unit_tests PRIVATE sluice_app sluice_physics sluice_probes sluice_summary

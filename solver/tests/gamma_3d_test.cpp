@@ -151,6 +151,9 @@ TEST(Gamma3D, OneInTheBulkHalfAtAFlatWallAQuarterOnAnEdgeAnEighthAtACubeCorner) 
   const auto all = all_triangles(m);
   EXPECT_DOUBLE_EQ(gamma_free_3d(Vec3(0.5, 0.5, 0.5), m, all, h), 1.0);
   EXPECT_NEAR(gamma_free_3d(Vec3(0.53, 0.47, 1e-12), m, all, h), 0.5, 1e-10);
+  // On the wall itself: inside a triangle, and on the diagonal shared by two.
+  EXPECT_NEAR(gamma_free_3d(Vec3(0.53, 0.52, 0.0), m, all, h), 0.5, 1e-12);
+  EXPECT_NEAR(gamma_free_3d(Vec3(0.55, 0.55, 0.0), m, all, h), 0.5, 1e-12);
   // Vertices with no other wall within 2h: the centre of a face, the middle of an edge, a corner.
   for (const auto& [x, expected] :
        {std::pair(Vec3(0.5, 0.5, 0.0), 0.5), std::pair(Vec3(0.5, 0.0, 0.0), 0.25),

@@ -79,9 +79,16 @@ double triangle_solid_angle(const Vec3& a, const Vec3& v0, const Vec3& v1, const
   const double l0 = r0.norm(), l1 = r1.norm(), l2 = r2.norm();
   const double triple = r0.dot(r1.cross(r2));
   const double denom = l0 * l1 * l2 + r0.dot(r1) * l2 + r0.dot(r2) * l1 + r1.dot(r2) * l0;
-  // triple < 0 on the side the normal points to; in the plane (triple = 0) the limit from that
-  // side is 2 pi inside the triangle (denom < 0) and 0 outside it.
-  if (triple == 0.0) return denom < 0.0 ? 2.0 * kPi : 0.0;
+  // triple < 0 on the side the normal points to; in the plane (triple = 0) the limit along the
+  // normal from that side is 2 pi inside the triangle (denom < 0), pi on an edge (denom = 0 to
+  // round-off, a off the vertices) and 0 outside it (at a vertex it depends on the direction: 0
+  // here).
+  if (triple == 0.0) {
+    const bool on_edge =
+        std::abs(denom) <= 1e-12 * l0 * l1 * l2 && l0 > 0.0 && l1 > 0.0 && l2 > 0.0;
+    if (on_edge) return kPi;
+    return denom < 0.0 ? 2.0 * kPi : 0.0;
+  }
   return -2.0 * std::atan2(triple, denom);
 }
 

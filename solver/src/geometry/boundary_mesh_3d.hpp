@@ -59,7 +59,8 @@ struct BoundaryMesh3D {
 
 // The solid angle that the triangle (v0, v1, v2) subtends at a, signed: positive when a lies on
 // the side its normal (v1 - v0) x (v2 - v0) points to (Van Oosterom & Strackee 1983). It is 0 for
-// a point in the triangle's plane outside it and 2 pi (the limit from the positive side) inside.
+// a point in the triangle's plane outside it, and the limit along the normal from the positive
+// side in the plane: 2 pi inside, pi on an edge.
 double triangle_solid_angle(const Vec3& a, const Vec3& v0, const Vec3& v1, const Vec3& v2);
 
 // Vertex volume: a lattice cell dr^3 cut by the wall, V_v = (Omega_v / 4 pi) Abar_v dr, with Abar_v

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "checkpoint.hpp"
 #include "particles.hpp"
@@ -141,6 +142,46 @@ TEST(FlowRun2D, StillWaterBesideAHydrostaticOpeningStaysStill) {
   ASSERT_EQ(cells.size(), 9u);  // step,time,fluid_mass,initial_mass, side: in,out,created,removed, closure
   EXPECT_GT(cells[6], 0.0);
   EXPECT_GT(cells[7], 0.0);
+}
+
+// Still water 0.5 deep in a box 1 high whose right side is an Orlanski opening (eqs 23-24, C =
+// sqrt(g d)) over the whole height, like the solitary wave's flume. The paper's form relaxes p_s
+// from 0 towards the whole pressure over a support that the bed and the surface cut: the opening's
+// pressure stays 500 to 1400 Pa below the still water's and the water drains (59 kg/m in 1 s,
+// measured). With the still water's level (boundary.level, issue 11) eq. (24) acts on the pressure
+// relative to the hydrostatic field and the drain is gone. The bound: a drain lowers a flume of
+// length L by (mass out) / (rho L); the solitary wave's R <= 0.02 allows 0.02 x 0.129 m = 2.6 mm
+// at its gauge over the 6 s window in its flume 7.5 m long, 19.5 kg/m in 6 s: at most 3 kg/m net
+// out in 1 s through an opening (a rate per unit width, whatever the box behind it). Not checked
+// here, and not met: the opposite drift. Eq. (23) holds still water at any level, so nothing pulls
+// the level back, and this opening takes water in (17 kg/m in 1 s with the level; the hydrostatic
+// opening of the same box, which pins the level, 10; solitary_wave/README.md).
+std::string radiative_box(const std::string& condition) {
+  std::string scene = kStillWaterBesideAnOpening;
+  const auto replace = [&](const std::string& from, const std::string& to) {
+    const auto at = scene.find(from);
+    if (at == std::string::npos) throw std::logic_error("radiative_box: '" + from + "' not in the scene");
+    scene.replace(at, from.size(), to);
+  };
+  replace("points = [[1.0, 0.5], [0.0, 0.5], [0.0, 0.0], [1.0, 0.0]]", "points = [[1.0, 1.0], [0.0, 1.0], [0.0, 0.0], [1.0, 0.0]]");
+  replace("condition = \"hydrostatic\"\nlevel = 0.5\n", condition);
+  replace("points = [[1.0, 0.0], [1.0, 0.5]]", "points = [[1.0, 0.0], [1.0, 1.0]]");
+  return scene;
+}
+
+double net_outflow(const std::filesystem::path& dir) {
+  const std::vector<double> cells = csv_rows(dir / "mass_ledger.csv").back();
+  EXPECT_EQ(cells.size(), 9u);  // step,time,fluid_mass,initial_mass, side: in,out,created,removed, closure
+  return cells.at(5) - cells.at(4);
+}
+
+TEST(FlowRun2D, StillWaterDoesNotDrainThroughAnOrlanskiOpeningWithItsLevel) {
+  const auto dir = fresh_dir("orlanski_level"), paper = fresh_dir("orlanski_paper");
+  ASSERT_EQ(run_flow_2d(parse_scene(radiative_box("condition = \"radiative\"\ncelerity = 2.2147\nlevel = 0.5\n"), "still.toml"), {dir}), 0);
+  EXPECT_LT(net_outflow(dir), 3.0);
+  // The paper's form (no level) in the same box: the flume drains.
+  ASSERT_EQ(run_flow_2d(parse_scene(radiative_box("condition = \"radiative\"\ncelerity = 2.2147\n"), "still.toml"), {paper}), 0);
+  EXPECT_GT(net_outflow(paper), 10 * 3.0);
 }
 
 // An open vertex holds fluid at the start only where there is fluid beside it: a column 1 m high

@@ -218,6 +218,59 @@ TEST(OpenBoundaries2D, OrlanskiPressureRelaxesTowardsAUniformFluidPressure) {
   }
 }
 
+// The unit box full of still water (level 1, vertical g), its free particles at the hydrostatic
+// pressure. With the level (issue 11) eq. (24) acts on p - rho g (level - y): p_s starts at the
+// still water's value at the midpoint and stays there, the vertices and the foot points take the
+// hydrostatic field. The paper's form, started from the same still-water p_s, moves the segments
+// next to the bed and the top, whose supports hold fluid on one side of the midpoint only: the
+// bottom one falls (the fluid it sees lies higher, at lower pressure), the top one rises.
+TEST(OpenBoundaries2D, OrlanskiWithItsLevelKeepsStillWaterHydrostatic) {
+  const double dt = 0.01, dr = 0.1, level = 1.0;
+  const Vec2 g(0.0, -9.81);
+  const auto hydrostatic = [&](const Vec2& x) { return std::max(0.0, kRho * 9.81 * (level - x.y())); };
+  for (const bool about_level : {true, false}) {
+    std::vector<std::string> keys = {"boundary.1.condition=\"radiative\"", "boundary.1.celerity=2.0"};
+    if (about_level) keys.push_back("boundary.1.level=1.0");
+    auto d = discretise(keys);
+    OpenBoundaries2D open(d, kRho, g, dr);
+    for (std::size_t b = 0; b < d.particles.size(); ++b) {
+      d.particles.pressure[b] = is_free(d, b) ? hydrostatic(d.particles.position[b]) : 0.0;
+    }
+    const auto segments = outlet_segments(d);
+    const double tolerance = 1e-12 * kRho * 9.81;  // round-off on numbers of size rho g
+    if (!about_level) {
+      // the paper's form, from the still water's p_s (its own start, p_s^0 = 0, is further off)
+      std::vector<double> p_s = open.radiative_pressures();
+      for (const int s : segments) p_s[static_cast<std::size_t>(s)] = hydrostatic(d.mesh.segment_midpoint(static_cast<std::size_t>(s)));
+      open.restore_radiative_pressures(p_s);
+    }
+    for (int n = 0; n < 5; ++n) open.update_pressure_conditions(dt);
+    if (about_level) {
+      for (const int s : segments) {
+        const Vec2 mid = d.mesh.segment_midpoint(static_cast<std::size_t>(s));
+        EXPECT_NEAR(open.segment_pressure(s), hydrostatic(mid), tolerance) << "segment at y = " << mid.y();
+        const Vec2 foot = d.mesh.segment_start(static_cast<std::size_t>(s)) + 0.2 * (mid - d.mesh.segment_start(static_cast<std::size_t>(s)));
+        EXPECT_NEAR(open.segment_pressure_at(s, foot), hydrostatic(foot), tolerance);
+      }
+      for (std::size_t a = 0; a < d.particles.size(); ++a) {
+        if (open.is_open_vertex(a)) {
+          EXPECT_NEAR(open.vertex_pressure(a), hydrostatic(d.particles.position[a]), tolerance);
+        }
+      }
+    } else {
+      const int bottom = segments.front(), top = segments.back();
+      const double p_bottom = hydrostatic(d.mesh.segment_midpoint(static_cast<std::size_t>(bottom)));
+      const double p_top = hydrostatic(d.mesh.segment_midpoint(static_cast<std::size_t>(top)));
+      ASSERT_GT(p_bottom, p_top);
+      // The fluid in a support cut at the midpoint lies about dr / 2 off it: a target rho g dr / 2
+      // off, approached by 1 - (1 - lambda)^5 of it (measured: 539 Pa of rho g dr = 981 after 5
+      // steps); at least a tenth of rho g dr, which the form with the level does not move at all.
+      EXPECT_LT(open.segment_pressure(bottom), p_bottom - 0.1 * kRho * 9.81 * dr);
+      EXPECT_GT(open.segment_pressure(top), p_top + 0.1 * kRho * 9.81 * dr);
+    }
+  }
+}
+
 TEST(OpenBoundaries2D, ConstantOpeningKeepsItsPressure) {
   auto d = discretise({"boundary.1.pressure=250.0"});
   OpenBoundaries2D open(d, kRho, Vec2(0.0, -9.81), 0.1);

@@ -141,7 +141,13 @@ TEST(Scene, ReadsPressureConditions) {
                                    {"boundary.0.kind=pressure", "boundary.0.condition=radiative",
                                     "boundary.0.celerity=2", "boundary.0.pressure=-3"});
   EXPECT_DOUBLE_EQ(started.boundaries[0].opening.pressure, -3.0);
-  for (const auto* s : {&constant, &hydrostatic, &bernoulli, &radiative}) {
+  EXPECT_FALSE(radiative.boundaries[0].opening.radiative_about_level);  // the paper's form
+  const auto about_level = parse_scene(kScene, "case.toml",
+                                       {"boundary.0.kind=pressure", "boundary.0.condition=radiative",
+                                        "boundary.0.celerity=2", "boundary.0.level=0.5"});
+  EXPECT_TRUE(about_level.boundaries[0].opening.radiative_about_level);
+  EXPECT_DOUBLE_EQ(about_level.boundaries[0].opening.level, 0.5);
+  for (const auto* s : {&constant, &hydrostatic, &bernoulli, &radiative, &about_level}) {
     EXPECT_EQ(parse_scene(s->resolved_toml, "resolved.toml").resolved_toml, s->resolved_toml);
   }
 }
@@ -194,9 +200,10 @@ TEST(Scene, NamesTheKeyAndValueOfABadPressureCondition) {
                "'boundary.0.pressure' = 0 is a key of condition");
   expect_names(error({"boundary.0.condition=bernoulli", "boundary.0.level=0"}),
                "'boundary.0.level' = 0 is a key of condition");
+  // A radiative opening takes an optional still-water level (issue 11), finite like the hydrostatic one's.
   expect_names(
-      error({"boundary.0.condition=radiative", "boundary.0.celerity=1", "boundary.0.level=0"}),
-      "'boundary.0.level' = 0 is a key of condition");
+      error({"boundary.0.condition=radiative", "boundary.0.celerity=1", "boundary.0.level=nan"}),
+      "'boundary.0.level' = nan must be finite");
   // condition belongs to pressure openings only: finish() rejects it elsewhere.
   expect_names(error_of(kScene, {"boundary.0.condition=constant"}),
                "unknown key 'boundary.0.condition'");

@@ -89,7 +89,9 @@ OpenBoundaries2D::OpenBoundaries2D(UsawDiscretisation2D& disc, double rho, const
   segment_pressure_.assign(mesh.n_segments(), 0.0);
   for (std::size_t s = 0; s < mesh.n_segments(); ++s) {
     if (is_radiative(static_cast<int>(s))) {
-      segment_pressure_[s] = spec_of_segment(static_cast<int>(s)).pressure;  // p_s^0
+      // p_s^0: pressure, over the still water's hydrostatic field where the opening has a level
+      segment_pressure_[s] = spec_of_segment(static_cast<int>(s)).pressure +
+                             still_pressure(static_cast<int>(s), mesh.segment_midpoint(s));
     }
   }
   evaluate_pressure_conditions();
@@ -207,6 +209,12 @@ double OpenBoundaries2D::segment_pressure_at(int s, const Vec2& r) const {
   if (spec.condition == Condition::characteristic) {
     return hydrostatic_pressure(r, level_[static_cast<std::size_t>(mesh.segment_polyline[static_cast<std::size_t>(s)])]);
   }
+  if (spec.condition == Condition::radiative) {
+    // The state p_s is the segment's; with a level, its part relative to the still water's field,
+    // which varies along the opening as the hydrostatic condition's does (the foot point, above).
+    return segment_pressure_[static_cast<std::size_t>(s)] + still_pressure(s, r) -
+           still_pressure(s, mesh.segment_midpoint(static_cast<std::size_t>(s)));
+  }
   if (spec.condition != Condition::bernoulli) return segment_pressure_[static_cast<std::size_t>(s)];
   const auto [v0, v1] = mesh.segment_vertices[static_cast<std::size_t>(s)];
   const bool open0 = mesh.vertex_kind[static_cast<std::size_t>(v0)] != BoundaryKind::wall;
@@ -226,6 +234,11 @@ const OpeningSpec& OpenBoundaries2D::spec_of_segment(int s) const {
 bool OpenBoundaries2D::is_radiative(int s) const {
   return disc_.mesh.segment_kind[static_cast<std::size_t>(s)] == BoundaryKind::pressure &&
          spec_of_segment(s).condition == OpeningSpec::PressureCondition::radiative;
+}
+
+double OpenBoundaries2D::still_pressure(int s, const Vec2& x) const {
+  const auto& spec = spec_of_segment(s);
+  return spec.radiative_about_level ? hydrostatic_pressure(x, spec.level) : 0.0;
 }
 
 double OpenBoundaries2D::hydrostatic_pressure(const Vec2& x, double level) const {
@@ -304,10 +317,13 @@ void OpenBoundaries2D::evaluate_pressure_conditions() {
               vertex_velocity(static_cast<std::size_t>(disc_.particle_of_vertex[v])).squaredNorm();
         break;
       case Condition::radiative: {
-        // eq. (24), second line: both segments of an open vertex belong to its opening
+        // eq. (24), second line: both segments of an open vertex belong to its opening; with a
+        // level, the mean of their parts relative to the still water's field, over that field at v
         const auto [s_in, s_out] = mesh.vertex_segments[v];
-        p_v = 0.5 * (segment_pressure_[static_cast<std::size_t>(s_in)] +
-                     segment_pressure_[static_cast<std::size_t>(s_out)]);
+        const auto relative = [&](int s) {
+          return segment_pressure_[static_cast<std::size_t>(s)] - still_pressure(s, mesh.segment_midpoint(static_cast<std::size_t>(s)));
+        };
+        p_v = still_pressure(s_in, mesh.vertex[v]) + 0.5 * (relative(s_in) + relative(s_out));
         break;
       }
     }
@@ -350,6 +366,14 @@ void OpenBoundaries2D::evaluate_pressure_conditions() {
 //   p_s^{n+1} = p_s^n + (C dt / alpha_s) sum_{b in F} V_b (p_b^n - p_s^n) / dr_sb w_sb,
 // alpha_s = sum_{b in F} V_b w_sb about the segment midpoint r_s, dr_sb = max((r_b - r_s) . n_s,
 // dr) (the floor of eq. 21). A segment without fluid in its support keeps its p_s.
+// With a still-water level (issue 11) the same update acts on p' = p - p_0, p_0 = rho |g| (level
+// - z) the still water's field: eq. (23) is the same for p', since p_0 neither changes in time nor
+// varies along the normal of an opening along g. The discrete sum is not: as printed it reads the
+// vertical difference p_b - p_s of the hydrostatic field as a normal gradient, which cancels only
+// where the support is full above and below r_s; next to the bed (fluid above r_s only) it pulls
+// p_s below the still water's, next to the surface above, and from p_s^0 = 0 it starts far off:
+// the flume drained through the opening before any wave arrived (README of the solitary wave).
+// For p' still water gives p'_b = p'_s = 0: it stays.
 void OpenBoundaries2D::advance_orlanski(double dt) {
   const auto& p = disc_.particles;
   const auto& mesh = disc_.mesh;
@@ -363,14 +387,17 @@ void OpenBoundaries2D::advance_orlanski(double dt) {
           p.position[b] - mesh.segment_midpoint(static_cast<std::size_t>(s)));
       const double vw = p.volume[b] * disc_.kernel.w(r.norm());
       const double dr_sb = std::max(r.dot(mesh.segment_normal[static_cast<std::size_t>(s)]), dr_);
+      const Vec2 r_s = mesh.segment_midpoint(static_cast<std::size_t>(s));
+      const double p_b = p.pressure[b] - still_pressure(s, r_s + r);
+      const double p_s = segment_pressure_[static_cast<std::size_t>(s)] - still_pressure(s, r_s);
       alpha[static_cast<std::size_t>(s)] += vw;
-      sum[static_cast<std::size_t>(s)] +=
-          vw * (p.pressure[b] - segment_pressure_[static_cast<std::size_t>(s)]) / dr_sb;
+      sum[static_cast<std::size_t>(s)] += vw * (p_b - p_s) / dr_sb;
     }
   }
   for (std::size_t s = 0; s < mesh.n_segments(); ++s) {
     if (!is_radiative(static_cast<int>(s)) || !(alpha[s] > 0.0)) continue;
-    segment_pressure_[s] += spec_of_segment(static_cast<int>(s)).celerity * dt * sum[s] / alpha[s];
+    const auto& spec = spec_of_segment(static_cast<int>(s));
+    segment_pressure_[s] += spec.celerity * dt * sum[s] / alpha[s];
   }
 }
 

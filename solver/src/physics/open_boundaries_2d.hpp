@@ -18,6 +18,9 @@
 // the fluid's pressure: with the inward n_s of the paper the sum is +dp/dn, and eq. (23) radiates
 // outgoing waves only with the outward normal, dp/dt = C dp/dn_in. The update here has that sign,
 // a relaxation of p_s towards the nearby p_b (stable, without overshoot, while C dt / dr <= 1).
+// With a level (the still water's surface), the relaxation acts on the pressure relative to the
+// still water's hydrostatic field (issue 11; advance_orlanski): still water stays, which the
+// printed form, relaxing the whole pressure over a support cut by the bed and the surface, does not.
 // A vertex shared by a wall and an opening is a wall vertex (boundary_mesh_2d.hpp): no-slip, fixed
 // volume; the mass of a particle leaving through a segment next to it goes to the segment's other,
 // open, vertex. Eq. (22) as printed normalises the Shepard mean over all of P while its numerator
@@ -111,6 +114,9 @@ class OpenBoundaries2D {
   const OpeningSpec& spec_of_segment(int s) const;
   // max(0, rho |g| (level - z)) at x, z = x . (-g / |g|) the elevation along -g.
   double hydrostatic_pressure(const Vec2& x, double level) const;
+  // A radiative segment s's still-water field at x: hydrostatic_pressure(x, level) where its
+  // opening has a level (radiative_about_level), 0 for the paper's form.
+  double still_pressure(int s, const Vec2& x) const;
   const OpeningSpec& spec_of_vertex(int v) const;
   SolitaryWave solitary_wave(const OpeningSpec& spec) const;
   double height_above_bed(int v) const;

@@ -30,7 +30,10 @@ struct OpeningSpec {
   //   constant:    p = pressure;
   //   hydrostatic: p = max(0, rho |g| (level - z)), z = x . (-g / |g|) the elevation along -g;
   //   bernoulli:   p_v = -rho |u_v|^2 / 2 with u_v the Shepard velocity of eq. (26) (section 7.1);
-  //   radiative:   Orlanski (eqs 23-24) at the celerity C, p_s starting from pressure;
+  //   radiative:   Orlanski (eqs 23-24) at the celerity C, p_s starting from pressure; with a
+  //                level (the still water's free surface along -g), eq. (24) advances the
+  //                pressure relative to the hydrostatic field below it instead (issue 11:
+  //                still water then stays; without it, the paper's form, which drains it);
   //   characteristic: hydrostatic below the depth h_b the shallow-water characteristics give
   //                (characteristic_outlet.hpp), from the fluid's depth and depth-mean outward
   //                velocity beside the opening, measured each step (issue 13; needs gravity
@@ -38,7 +41,8 @@ struct OpeningSpec {
   enum class PressureCondition { constant, hydrostatic, bernoulli, radiative, characteristic };
   PressureCondition condition = PressureCondition::constant;
   double pressure = 0.0;  // constant: p on the opening; radiative: the initial p_s
-  double level = 0.0;     // hydrostatic: the free-surface elevation along -g, m
+  double level = 0.0;     // hydrostatic, radiative (optional): the free-surface elevation along -g, m
+  bool radiative_about_level = false;  // radiative: level given, eq. (24) on p - rho |g| (level - z)
   double celerity = 0.0;  // radiative: C of eq. (23), m/s
   double downstream_depth = 0.0;  // characteristic: still water beyond the opening, m (0: dry)
 

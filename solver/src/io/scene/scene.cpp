@@ -366,7 +366,11 @@ void read_pressure_condition(TableReader& r, OpeningSpec& opening) {
     opening.condition = Condition::radiative;
     needs("celerity", "the celerity C of eq. (23), m/s");
     opening.celerity = r.positive("celerity");
-    opening.pressure = finite("pressure", 0.0);  // p_s at t = 0
+    opening.pressure = finite("pressure", 0.0);  // p_s at t = 0 (relative to the level's field with one)
+    if (r.has("level")) {
+      opening.radiative_about_level = true;
+      opening.level = finite("level", std::nullopt);
+    }
   } else {
     r.fail("condition", "= \"" + condition +
                             "\" is not a pressure condition (known: constant, hydrostatic, "
@@ -379,7 +383,7 @@ void read_pressure_condition(TableReader& r, OpeningSpec& opening) {
   if (condition == "hydrostatic" || condition == "bernoulli" || condition == "characteristic") {
     only_for("pressure", "\"constant\" or \"radiative\"");
   }
-  if (condition != "hydrostatic") only_for("level", "\"hydrostatic\"");
+  if (condition != "hydrostatic" && condition != "radiative") only_for("level", "\"hydrostatic\" or \"radiative\"");
   if (condition != "radiative") only_for("celerity", "\"radiative\"");
   if (condition != "characteristic") only_for("downstream_depth", "\"characteristic\"");
 }

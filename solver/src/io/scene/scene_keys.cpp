@@ -43,8 +43,9 @@ constexpr SceneKey kKeys[] = {
      "characteristic: hydrostatic below the shallow-water critical depth, issue 13)"},
     {"boundary[].pressure", "number", "0.0", "finite", "Pa",
      "pressure opening, condition = constant: the pressure; radiative: the initial pressure"},
-    {"boundary[].level", "number", "required", "finite", "m",
-     "pressure opening, condition = hydrostatic: free-surface elevation along -g"},
+    {"boundary[].level", "number", "required (hydrostatic); none (radiative)", "finite", "m",
+     "pressure opening, condition = hydrostatic: free-surface elevation along -g; radiative: the "
+     "still water's, Orlanski then acts on the pressure relative to its hydrostatic field (issue 11)"},
     {"boundary[].celerity", "number", "required", "> 0", "m/s",
      "pressure opening, condition = radiative: celerity C of eq. (23)"},
     {"boundary[].downstream_depth", "number", "0.0", ">= 0", "m",

@@ -168,6 +168,7 @@ add_executable(sluice_unit_tests
   tests/k_epsilon_test.cpp
   tests/velocity_filter_test.cpp
   tests/implicit_viscous_2d_test.cpp
+  tests/gauss_legendre_test.cpp
   tests/boundary_mesh_3d_test.cpp
   tests/surface_readers_test.cpp
   tests/gamma_3d_test.cpp

@@ -1,5 +1,5 @@
 // Reference quadratures for the tests, independent of the closed forms under test:
-// Gauss-Legendre rules, the area integral of w over a polygonal domain in polar coordinates
+// Gauss-Legendre rules (core/gauss_legendre.hpp), the area integral of w over a polygonal domain in polar coordinates
 // (gamma, eq. 6) and the line integral of w along a segment (|grad gamma_as|, eq. 7).
 #pragma once
 
@@ -8,39 +8,14 @@
 #include <numbers>
 #include <vector>
 
+#include "gauss_legendre.hpp"
 #include "vec.hpp"
 #include "wendland_kernel.hpp"
 
 namespace sluice::test {
 
-struct GaussRule {
-  std::vector<double> x, w;  // on [-1, 1]
-};
-
-inline GaussRule gauss_legendre(int n) {
-  GaussRule g;
-  g.x.resize(n);
-  g.w.resize(n);
-  for (int i = 0; i < n; ++i) {
-    double x = std::cos(std::numbers::pi * (i + 0.75) / (n + 0.5));
-    double dp = 0.0;
-    for (int it = 0; it < 100; ++it) {
-      double p0 = 1.0, p1 = x;
-      for (int k = 2; k <= n; ++k) {
-        const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      dp = n * (x * p1 - p0) / (x * x - 1.0);
-      const double dx = p1 / dp;
-      x -= dx;
-      if (std::abs(dx) < 1e-16) break;
-    }
-    g.x[i] = x;
-    g.w[i] = 2.0 / ((1.0 - x * x) * dp * dp);
-  }
-  return g;
-}
+using sluice::GaussRule;
+using sluice::gauss_legendre;
 
 template <class F>
 double integrate(const GaussRule& g, double a, double b, F&& f) {

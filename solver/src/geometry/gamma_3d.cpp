@@ -7,6 +7,8 @@
 #include <numbers>
 #include <vector>
 
+#include "gauss_legendre.hpp"
+
 namespace sluice {
 namespace {
 
@@ -14,32 +16,6 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kAlpha = 21.0 / (16.0 * kPi);  // alpha_3 h^3
 
 double sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
-
-struct GaussRule {
-  std::vector<double> x, w;  // on [-1, 1]
-};
-
-GaussRule gauss_legendre(int n) {
-  GaussRule g{std::vector<double>(n), std::vector<double>(n)};
-  for (int i = 0; i < n; ++i) {
-    double x = std::cos(kPi * (i + 0.75) / (n + 0.5)), dp = 1.0;
-    for (int it = 0; it < 100; ++it) {
-      double p0 = 1.0, p1 = x;
-      for (int k = 2; k <= n; ++k) {
-        const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      dp = n * (x * p1 - p0) / (x * x - 1.0);
-      const double dx = p1 / dp;
-      x -= dx;
-      if (std::abs(dx) < 1e-16) break;
-    }
-    g.x[i] = x;
-    g.w[i] = 2.0 / ((1.0 - x * x) * dp * dp);
-  }
-  return g;
-}
 
 const GaussRule& rule(int n) {
   static const GaussRule standard = gauss_legendre(kGamma3DGaussPoints);

@@ -17,6 +17,7 @@
 #include "input_error.hpp"
 #include "k_epsilon_closure.hpp"
 #include "lattice_fill_2d.hpp"
+#include "log_law_inlet.hpp"
 #include "scene.hpp"
 #include "test_scenes.hpp"
 #include "wall_function.hpp"
@@ -347,6 +348,109 @@ TEST(KEpsilon2D, OpeningsReleaseParticlesWithKAndEpsilon) {
     if (id[a] >= initial_ids) ++created;
   }
   EXPECT_GT(created, 20);  // the inlet released particles, all with k, epsilon > 0
+}
+
+// Eq. (39) solved for u_* by Newton's method (wall_function.hpp) converges to round-off over the
+// Reynolds numbers U d / nu from 1e2 to 1e7 (Table 2's are 1.1e5 and 5.6e5); and the log-law inlet
+// (log_law_inlet.hpp): its u integrates over (0, d) to U d (eq. 39), up to the viscous sublayer
+// that replaces the log law below y+_c = 11 (a share of about 11 nu / (u_* d) ln(...) of q), and
+// its vertices carry k = u_*^2 / sqrt(C_mu) (1 - z / d), which is u_*^2 / sqrt(C_mu) at the wall row
+// (z -> 0), and epsilon = u_*^3 / (kappa z) (1 - z / d).
+TEST(LogLawInlet, Eq39ConvergesAndTheProfileIntegratesToTheDischarge) {
+  const TurbulenceSpec c;
+  for (const double re : {1e2, 1e3, 1e4, 1.15e5, 5.6e5, 1e6, 1e7}) {
+    const double d = 0.5, nu = 1e-6, U = re * nu / d;
+    const double u_star = depth_mean_shear_velocity(c, U, d, nu);
+    EXPECT_LT(std::abs(eq39_residual(c, u_star, U, d, nu)), 1e-13) << re;
+  }
+  OpeningSpec spec;
+  spec.profile = OpeningSpec::Profile::log_law;
+  spec.speed = 0.21;
+  spec.depth = 0.547;  // Table 2, H/Hd = 0.5
+  const LogLawInlet inlet(spec);
+  EXPECT_NEAR(inlet.u_star, 0.0089, 0.00005);
+  double q = 0.0;
+  const int n = 40000;
+  const double lo = std::log(1e-9), hi = std::log(spec.depth);
+  for (int i = 0; i < n; ++i) {
+    const double z0 = std::exp(lo + (hi - lo) * i / n), z1 = std::exp(lo + (hi - lo) * (i + 1) / n);
+    q += (z1 - z0) * inlet.speed(0.5 * (z0 + z1));
+  }
+  const double sublayer = sublayer_edge(c) * 1e-6 / inlet.u_star;  // its thickness, m
+  EXPECT_NEAR(q, 0.21 * 0.547, 3.0 * sublayer * inlet.u_star);  // the sublayer's share only
+  EXPECT_NEAR(q, 0.21 * 0.547, 3e-4 * 0.21 * 0.547);
+  EXPECT_EQ(inlet.speed(0.6), 0.0);  // dry above d
+  EXPECT_EQ(inlet.speed(0.0), 0.0);
+  const double k_wall = inlet.u_star * inlet.u_star / std::sqrt(0.09);
+  EXPECT_NEAR(inlet.state(1e-9).k, k_wall, 1e-8 * k_wall);  // the wall row
+  EXPECT_NEAR(inlet.state(0.1).k, k_wall * (1.0 - 0.1 / 0.547), 1e-15);
+  EXPECT_NEAR(inlet.state(0.1).epsilon, std::pow(inlet.u_star, 3) / (0.41 * 0.1) * (1.0 - 0.1 / 0.547), 1e-15);
+}
+
+// With k-epsilon on, the vertices of a log-law inlet hold eq. (38)'s k and epsilon at their height
+// (the first row above the bed: u_*^2 / sqrt(C_mu) (1 - dr / d)), the dry ones above d the
+// no-exchange means, and a run releases particles that carry them.
+TEST(LogLawInlet, InletVerticesHoldTheKAndEpsilonOfEq38) {
+  std::string scene = R"(
+[numerics]
+dr = 0.1
+[[boundary]]
+name = "bottom"
+points = [[0.0, 0.0], [2.0, 0.0]]
+[[boundary]]
+name = "outlet"
+kind = "pressure"
+points = [[2.0, 0.0], [2.0, 1.0]]
+[[boundary]]
+name = "top"
+points = [[2.0, 1.0], [0.0, 1.0]]
+[[boundary]]
+name = "inlet"
+kind = "velocity"
+profile = "log_law"
+speed = 0.5
+depth = 0.75
+points = [[0.0, 1.0], [0.0, 0.0]]
+[[fluid]]
+name = "water"
+box = { min = [0.0, 0.0], max = [2.0, 1.0] }
+[fluid_properties]
+nu = 1e-3
+gravity = [0.0, -9.81]
+[time]
+end = 0.3
+[turbulence]
+model = "k-epsilon"
+initial_k = 1e-4
+initial_epsilon = 1e-4
+)";
+  const Scene s = parse_scene(scene, "inlet.toml");
+  auto mesh = build_boundary_mesh_2d(s.boundaries, 0.1, s.source);
+  const auto fluid = fill_fluid_2d(s.fluids, mesh, 0.1, s.lattice, s.source);
+  auto d = make_usaw_discretisation_2d(std::move(mesh), fluid, 0.1, s.numerics.h(), s.source);
+  d.refresh();
+  KEpsilon2D model(d, *s.flow->turbulence, s.flow->fluid, 0.1);
+  model.initialise();
+  const LogLawInlet inlet(s.boundaries.at(3).opening);
+  const double k_wall = inlet.u_star * inlet.u_star / std::sqrt(0.09);
+  int checked = 0;
+  const auto& p = d.particles;
+  for (std::size_t a = 0; a < p.size(); ++a) {
+    if (p.kind[a] != ParticleKind::vertex) continue;
+    const auto v = static_cast<std::size_t>(p.vertex_id[a]);
+    if (d.mesh.vertex_kind[v] != BoundaryKind::velocity) continue;
+    const double z = p.position[a].y();
+    if (z > 0.75) continue;
+    EXPECT_NEAR(p.k[a], k_wall * (1.0 - z / 0.75), 1e-14 * k_wall) << z;
+    EXPECT_NEAR(p.epsilon[a], std::pow(inlet.u_star, 3) / (0.41 * z) * (1.0 - z / 0.75), 1e-12) << z;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 7);
+  const auto dir = fresh_dir("keps_log_law_inlet");
+  ASSERT_EQ(run_flow_2d(s, {dir}), 0);
+  const auto c = read_checkpoint(dir / "checkpoint.h5");
+  const auto& k = c.real.at("k");
+  for (std::size_t a = 0; a < k.size(); ++a) EXPECT_TRUE(std::isfinite(k[a]) && k[a] > 0.0) << a;
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include "characteristic_outlet.hpp"
 #include "input_error.hpp"
 #include "lattice_fill_2d.hpp"
+#include "log_law_inlet.hpp"
 #include "scene.hpp"
 
 namespace sluice {
@@ -421,6 +422,111 @@ TEST(OpenBoundaries2D, AWetOutflowVertexRunsDownToMinusHalfAParticle) {
     EXPECT_NEAR(p.volume[b], -0.5 * v_ref, 1e-15);
   }
   EXPECT_NEAR(open.ledger().at(0).mass_out, 9 * 0.5 * kRho * v_ref, 1e-9);
+}
+
+// A log-law inlet (eqs 38-39, log_law_inlet.hpp): a channel 1 m high with the inlet on its left
+// side, wet up to d = 0.63 (dr = 0.1: vertices at z = 0.1 ... 0.9, those above d dry), U = 0.2 m/s,
+// nu = 1e-6. The vertices take eq. (38) at their height, times one scale, and the opening passes
+// exactly q = U d (eq. 39) per unit time; the dry vertices take no flux and no velocity.
+const std::string kLogLawInlet = R"(
+[numerics]
+dr = 0.1
+[[boundary]]
+name = "walls"
+points = [[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0]]
+[[boundary]]
+name = "inlet"
+kind = "velocity"
+profile = "log_law"
+speed = 0.2
+depth = 0.63
+points = [[0.0, 1.0], [0.0, 0.0]]
+[[fluid]]
+name = "water"
+box = { min = [0.0, 0.0], max = [2.0, 0.6] }
+[fluid_properties]
+nu = 1e-6
+[time]
+end = 1.0
+)";
+
+UsawDiscretisation2D discretise_scene(const Scene& scene) {
+  const double dr = scene.numerics.dr;
+  auto mesh = build_boundary_mesh_2d(scene.boundaries, dr, scene.source);
+  const auto fluid = fill_fluid_2d(scene.fluids, mesh, dr, scene.lattice, scene.source);
+  return make_usaw_discretisation_2d(std::move(mesh), fluid, dr, scene.numerics.h(), scene.source);
+}
+
+TEST(LogLawInlet, TheOpeningPassesExactlyTheDischargeOfEq39) {
+  const Scene scene = parse_scene(kLogLawInlet, "inlet.toml");
+  const auto& spec = scene.boundaries.at(1).opening;
+  ASSERT_EQ(spec.profile, OpeningSpec::Profile::log_law);
+  EXPECT_EQ(spec.log_law_nu, 1e-6);  // the scene's viscosity and Table 1's constants
+  EXPECT_EQ(spec.log_law_kappa, 0.41);
+  EXPECT_EQ(spec.log_law_c_r, 5.2);
+  const LogLawInlet inlet(spec);
+  auto d = discretise_scene(scene);
+  d.refresh();
+  OpenBoundaries2D open(d, kRho, Vec2(0.0, -9.81), 0.1);
+  open.impose_vertex_velocities();
+  auto& p = d.particles;
+  double scale = 0.0;
+  int wet = 0, dry = 0;
+  for (std::size_t b = 0; b < p.size(); ++b) {
+    if (!open.is_open_vertex(b)) continue;
+    const double z = p.position[b].y();
+    EXPECT_NEAR(p.velocity[b].y(), 0.0, 1e-15);
+    if (z > 0.63) {
+      ++dry;
+      EXPECT_TRUE(open.is_dry(b)) << z;
+      EXPECT_EQ(p.velocity[b].x(), 0.0) << z;
+      continue;
+    }
+    ++wet;
+    EXPECT_FALSE(open.is_dry(b)) << z;
+    // eq. (38) at z, times the one scale of the opening
+    const double u = inlet.constants.c_r + std::log(z * inlet.u_star / 1e-6) / 0.41;
+    const double s = p.velocity[b].x() / (inlet.u_star * u);
+    if (scale == 0.0) scale = s;
+    EXPECT_NEAR(s, scale, 1e-13 * scale) << z;
+    p.volume[b] = 0.0;
+  }
+  EXPECT_EQ(wet, 6);
+  EXPECT_EQ(dry, 3);
+  // the trapezoid over the vertices misses the bed's and the surface's half cells: the scale is a
+  // little above 1 (measured 1.0845 here)
+  EXPECT_GT(scale, 1.0);
+  EXPECT_LT(scale, 1.15);
+  const double dt = 1e-3;
+  open.exchange_mass(dt);
+  EXPECT_NEAR(open.ledger().at(0).mass_in, kRho * dt * 0.2 * 0.63, 1e-12 * kRho * dt * 0.2 * 0.63);
+  EXPECT_EQ(open.ledger().at(0).mass_out, 0.0);
+}
+
+TEST(LogLawInlet, ATimeTableScalesTheProfileAndTheSceneIsChecked) {
+  std::string ramp = kLogLawInlet;
+  ramp.replace(ramp.find("speed = 0.2"), 11, "speed = [[0.0, 0.0], [1.0, 0.2]]");
+  const Scene scene = parse_scene(ramp, "inlet.toml");
+  EXPECT_EQ(scene.boundaries.at(1).opening.mean_speed(), 0.2);
+  auto d = discretise_scene(scene);
+  d.refresh();
+  OpenBoundaries2D open(d, kRho, Vec2(0.0, -9.81), 0.1);
+  open.set_time(0.25);
+  open.impose_vertex_velocities();
+  auto& p = d.particles;
+  for (std::size_t b = 0; b < p.size(); ++b) {
+    if (open.is_open_vertex(b)) p.volume[b] = 0.0;
+  }
+  open.exchange_mass(1e-3);
+  EXPECT_NEAR(open.ledger().at(0).mass_in, kRho * 1e-3 * 0.05 * 0.63, 1e-12);
+  // bad input: a log-law inlet without depth, with a speed <= 0, with amplitude, in an operator scene
+  std::string no_depth = kLogLawInlet;
+  no_depth.erase(no_depth.find("depth = 0.63"), 12);
+  EXPECT_THROW(parse_scene(no_depth, "inlet.toml"), InputError);
+  EXPECT_THROW(parse_scene(kLogLawInlet, "inlet.toml", {"boundary.1.speed=0.0"}), InputError);
+  EXPECT_THROW(parse_scene(kLogLawInlet, "inlet.toml", {"boundary.1.amplitude=0.1"}), InputError);
+  std::string no_flow = kLogLawInlet.substr(0, kLogLawInlet.find("[fluid_properties]"));
+  EXPECT_THROW(parse_scene(no_flow, "inlet.toml"), InputError);
 }
 
 }  // namespace

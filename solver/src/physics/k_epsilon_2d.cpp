@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "k_epsilon_closure.hpp"
+#include "log_law_inlet.hpp"
 #include "neighbour_list.hpp"
 #include "temperature_2d.hpp"
 #include "wall_function.hpp"
@@ -19,7 +20,16 @@ bool is_free(const Particles<2>& p, std::size_t a) { return p.kind[a] == Particl
 
 KEpsilon2D::KEpsilon2D(UsawDiscretisation2D& disc, const TurbulenceSpec& spec, const FluidProperties& fluid,
                        double dr)
-    : disc_(disc), spec_(spec), fluid_(fluid), dr_(dr) {}
+    : disc_(disc), spec_(spec), fluid_(fluid), dr_(dr) {
+  // log-law inlets (eq. 38): their bed along -g, where their vertices' k and epsilon are imposed
+  const auto& mesh = disc_.mesh;
+  for (std::size_t i = 0; i < mesh.polyline_name.size(); ++i) {
+    if (mesh.polyline_kind[i] != BoundaryKind::velocity || mesh.polyline_opening[i].profile != OpeningSpec::Profile::log_law) continue;
+    if (!(fluid_.gravity.norm() > 0.0)) continue;  // OpenBoundaries2D refuses the scene
+    log_law_bed_.resize(mesh.polyline_name.size(), 0.0);
+    log_law_bed_[i] = polyline_bed_level(mesh, static_cast<int>(i), -fluid_.gravity.normalized());
+  }
+}
 
 void KEpsilon2D::initialise() {
   auto& p = disc_.particles;
@@ -78,8 +88,23 @@ double KEpsilon2D::first_row_shear_velocity(std::span<const Vec2> velocity, std:
 void KEpsilon2D::set_vertex_values() {
   auto& p = disc_.particles;
   const auto view = disc_.view();
+  const auto& mesh = disc_.mesh;
   for (std::size_t a = 0; a < p.size(); ++a) {
     if (is_free(p, a)) continue;
+    const auto v = static_cast<std::size_t>(p.vertex_id[a]);
+    const auto line = static_cast<std::size_t>(mesh.vertex_polyline[v]);
+    if (mesh.vertex_kind[v] == BoundaryKind::velocity && mesh.polyline_opening[line].profile == OpeningSpec::Profile::log_law &&
+        line < log_law_bed_.size()) {
+      // a log-law inlet imposes eq. (38) where it is wet (the particles it releases carry it)
+      const LogLawInlet inlet(mesh.polyline_opening[line]);
+      const double z = mesh.vertex[v].dot(-fluid_.gravity.normalized()) - log_law_bed_[line];
+      if (inlet.wet(z)) {
+        const LogLawState s = inlet.state(z);
+        p.k[a] = std::max(s.k, spec_.k_min);
+        p.epsilon[a] = std::max(s.epsilon, spec_.epsilon_min);
+        continue;
+      }
+    }
     double weight = 0.0, k = 0.0, eps = 0.0;
     for (const int b : disc_.particle_pairs.of(a)) {
       if (!is_free(p, static_cast<std::size_t>(b))) continue;

@@ -1,6 +1,8 @@
 // k-epsilon turbulence on the USAW particles (seed paper eqs 1-4 and 13, Table 1; the closure at a
 // point is k_epsilon_closure.hpp, the log law wall_function.hpp). Per step, at the positions and
 // velocities u^n of the step:
+//   0. the vertices of a log-law inlet (profile = "log_law", log_law_inlet.hpp) below its depth d
+//      take k and epsilon of eq. (38) at their height above its bed; the others:
 //   1. wall vertices take the no-exchange means k_v = sum_b V_b F_vb k_b / sum_b V_b F_vb over the
 //      free b (F_vb = w'(r_vb) / r_vb), the same for epsilon: their pair exchange with the fluid
 //      vanishes, dk/dn = deps/dn = 0 at the wall (as Temperature2D's adiabatic walls); nu_T = 0 on
@@ -98,6 +100,7 @@ class KEpsilon2D {
   std::vector<double> nu_t_;        // per particle, 0 on vertices
   std::vector<double> wall_scale_;  // c_s per segment
   std::vector<double> k_next_, eps_next_;
+  std::vector<double> log_law_bed_;  // per polyline: a log-law inlet's bed along -g (empty: none)
 };
 
 }  // namespace sluice

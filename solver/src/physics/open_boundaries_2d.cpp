@@ -8,6 +8,7 @@
 #include "characteristic_outlet.hpp"
 #include "format.hpp"
 #include "input_error.hpp"
+#include "log_law_inlet.hpp"
 
 namespace sluice {
 namespace {
@@ -44,6 +45,10 @@ OpenBoundaries2D::OpenBoundaries2D(UsawDiscretisation2D& disc, double rho, const
     }
     parabolic_scale_.resize(mesh.polyline_name.size(), 1.0);
     parabolic_scale_[i] = discrete > 0.0 ? length / discrete : 1.0;
+    if (mesh.polyline_kind[i] == BoundaryKind::velocity && mesh.polyline_opening[i].profile == OpeningSpec::Profile::log_law) {
+      log_law_scale_.resize(mesh.polyline_name.size(), 1.0);
+      log_law_scale_[i] = log_law_flux_scale(static_cast<int>(i), gravity);
+    }
     if (!has_open_vertex) {
       throw InputError(disc_.source + ": opening '" + mesh.polyline_name[i] +
                        "' has no vertex of its own (its segments end on walls): refine it so that mass "
@@ -116,10 +121,44 @@ double OpenBoundaries2D::normal_speed(int v) const {
   const auto& spec = mesh.polyline_opening[static_cast<std::size_t>(mesh.vertex_polyline[static_cast<std::size_t>(v)])];
   const double speed = spec.speed_at(time_);
   if (spec.profile == OpeningSpec::Profile::uniform) return speed;
+  if (spec.profile == OpeningSpec::Profile::log_law) {  // eq. (38), scaled to pass U d; a time table scales it
+    const LogLawInlet inlet(spec);
+    const std::size_t i = static_cast<std::size_t>(mesh.vertex_polyline[static_cast<std::size_t>(v)]);
+    return log_law_scale_[i] * (speed / inlet.mean_speed) * inlet.speed(height_above_bed(v));
+  }
   const double s = mesh.vertex_arc[static_cast<std::size_t>(v)];
   // 6 s (1 - s) has mean 1 over [0, 1]; the factor makes the discrete flux through the opening's
   // segments (trapezoidal on the vertices) equal to speed times its length.
   return parabolic_scale_[static_cast<std::size_t>(mesh.vertex_polyline[static_cast<std::size_t>(v)])] * 6.0 * speed * s * (1.0 - s);
+}
+
+// U d / the discrete flux of the unscaled eq. (38) (log_law_inlet.hpp): the trapezoid of eq. (15)
+// over the opening's segments as exchange_mass takes it, zero at wall vertices and at dry vertices
+// (above d), so that the scaled vertex speeds pass exactly q = U d.
+double OpenBoundaries2D::log_law_flux_scale(int polyline, const Vec2& gravity) const {
+  const auto& mesh = disc_.mesh;
+  const auto& spec = mesh.polyline_opening[static_cast<std::size_t>(polyline)];
+  if (!(gravity.norm() > 0.0)) {
+    throw InputError(disc_.source + ": opening '" + mesh.polyline_name[static_cast<std::size_t>(polyline)] +
+                     "' has profile = \"log_law\", which needs gravity (its depth is measured along -g)");
+  }
+  const LogLawInlet inlet(spec);
+  const Vec2 up = -gravity.normalized();
+  const double bed = polyline_bed_level(mesh, polyline, up);
+  double discrete = 0.0;
+  for (std::size_t k = 0; k < mesh.n_segments(); ++k) {
+    if (mesh.segment_polyline[k] != polyline) continue;
+    for (const int v : mesh.segment_vertices[k]) {
+      if (mesh.vertex_kind[static_cast<std::size_t>(v)] == BoundaryKind::wall) continue;
+      discrete += 0.5 * mesh.segment_length[k] * inlet.speed(mesh.vertex[static_cast<std::size_t>(v)].dot(up) - bed);
+    }
+  }
+  if (!(discrete > 0.0)) {
+    throw InputError(disc_.source + ": opening '" + mesh.polyline_name[static_cast<std::size_t>(polyline)] +
+                     "' has profile = \"log_law\" but no vertex of its own below depth = " + format_number(spec.depth) +
+                     ": nothing would flow in");
+  }
+  return inlet.mean_speed * inlet.depth / discrete;
 }
 
 const OpeningSpec& OpenBoundaries2D::spec_of_vertex(int v) const {
@@ -140,14 +179,15 @@ double OpenBoundaries2D::height_above_bed(int v) const {
 
 bool OpenBoundaries2D::above_the_wave(int v) const {
   const auto& spec = spec_of_vertex(v);
-  return disc_.mesh.vertex_kind[static_cast<std::size_t>(v)] == BoundaryKind::velocity &&
-         spec.profile == OpeningSpec::Profile::solitary &&
-         height_above_bed(v) > solitary_wave(spec).total_depth(time_);
+  if (disc_.mesh.vertex_kind[static_cast<std::size_t>(v)] != BoundaryKind::velocity) return false;
+  // a log-law inlet is wet up to its depth d, as a solitary-wave inlet up to d + eta(t)
+  if (spec.profile == OpeningSpec::Profile::log_law) return !LogLawInlet(spec).wet(height_above_bed(v));
+  return spec.profile == OpeningSpec::Profile::solitary && height_above_bed(v) > solitary_wave(spec).total_depth(time_);
 }
 
 bool OpenBoundaries2D::is_dry(std::size_t a) const {
   const int v = disc_.particles.vertex_id[a];
-  if (spec_of_vertex(v).profile == OpeningSpec::Profile::solitary &&
+  if ((spec_of_vertex(v).profile == OpeningSpec::Profile::solitary || spec_of_vertex(v).profile == OpeningSpec::Profile::log_law) &&
       disc_.mesh.vertex_kind[static_cast<std::size_t>(v)] == BoundaryKind::velocity) {
     return above_the_wave(v);  // the wave says where the inlet is wet, not the fluid beside it
   }

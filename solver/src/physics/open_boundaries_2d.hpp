@@ -3,7 +3,8 @@
 // the mass of free particles that leave through an opening segment with the weights of eq. (16)
 // (eq. 18). The fields they impose:
 //   velocity openings (eqs 19-22): u_v prescribed (uniform, parabolic, or the solitary wave of
-//     eq. 33, whose inlet is wet up to d + eta(t) only: the vertices above take no flux and p = 0),
+//     eq. 33, whose inlet is wet up to d + eta(t) only: the vertices above take no flux and p = 0;
+//     or the log law of eq. 38, wet up to its depth d, log_law_inlet.hpp),
 //     (dp/dn)_s = 0, p_v the Shepard mean of the free particles' pressure;
 //   pressure openings (eqs 25-26): p_v prescribed, (du/dn)_s = 0 with u_v the Shepard mean of the
 //     free particles' velocity, (dp/dn)_s = (p_a - p_s) / dr_as in the PPE. p_v and p_s follow the
@@ -133,6 +134,9 @@ class OpenBoundaries2D {
   std::vector<OpeningLedger> ledger_;
   std::vector<int> ledger_of_polyline_;
   std::vector<double> parabolic_scale_;  // per polyline
+  // per polyline: U d over the discrete flux of eq. (38) at the vertices (log_law openings, else 1)
+  std::vector<double> log_law_scale_;
+  double log_law_flux_scale(int polyline, const Vec2& gravity) const;
   // per polyline: the free-surface elevation a characteristic opening prescribes (bed + h_b), and
   // the depth and outward velocity it was measured from (characteristic_outlet.hpp)
   std::vector<double> level_, measured_depth_, measured_speed_;

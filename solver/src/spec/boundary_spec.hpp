@@ -16,7 +16,7 @@ enum class BoundaryKind { wall, velocity, pressure };
 
 // What an opening prescribes. Velocities are along the inward normal (positive: inflow).
 struct OpeningSpec {
-  enum class Profile { uniform, parabolic, solitary };
+  enum class Profile { uniform, parabolic, solitary, log_law };
   Profile profile = Profile::uniform;
   // solitary (eqs 32-33, solitary_wave.hpp): the wave's amplitude A and the still-water depth d at
   // the inlet, measured up (along -g) from its lowest point
@@ -41,6 +41,14 @@ struct OpeningSpec {
   double level = 0.0;     // hydrostatic: the free-surface elevation along -g, m
   double celerity = 0.0;  // radiative: C of eq. (23), m/s
   double downstream_depth = 0.0;  // characteristic: still water beyond the opening, m (0: dry)
+
+  // log_law (eqs 38-39, log_law_inlet.hpp): u(z) of eq. (38) along the inward normal for
+  // 0 < z <= depth (z measured up from the opening's lowest point, along -g), dry above; speed is
+  // the depth mean U of eq. (39) (a time table: its last value, the table scaling the profile), u_*
+  // solves eq. (39) for U and depth. The log law's constants and the viscosity are the scene's
+  // ([turbulence] or Table 1's defaults, fluid_properties.nu), copied here by the scene reader.
+  double log_law_kappa = 0.41, log_law_c_r = 5.2, log_law_c_mu = 0.09, log_law_nu = 1e-6;
+  double mean_speed() const { return speed_table.empty() ? speed : speed_table.back().y(); }
 
   double speed_at(double t) const {
     if (speed_table.empty()) return speed;

@@ -408,8 +408,10 @@ PolylineSpec read_boundary(toml::table& t, const std::string& path, const std::s
       line.opening.profile = OpeningSpec::Profile::parabolic;
     } else if (profile == "solitary") {
       line.opening.profile = OpeningSpec::Profile::solitary;
+    } else if (profile == "log_law") {
+      line.opening.profile = OpeningSpec::Profile::log_law;
     } else {
-      r.fail("profile", "= \"" + profile + "\" is not a velocity profile (known: uniform, parabolic, solitary)");
+      r.fail("profile", "= \"" + profile + "\" is not a velocity profile (known: uniform, parabolic, solitary, log_law)");
     }
     if (line.opening.profile == OpeningSpec::Profile::solitary) {
       // eq. (33): the wave sets the velocity; amplitude and depth instead of a speed
@@ -437,9 +439,17 @@ PolylineSpec read_boundary(toml::table& t, const std::string& path, const std::s
       line.opening.speed = r.number("speed");
     }
     if (!std::isfinite(line.opening.speed)) r.fail("speed", "must be finite");
-    if (line.opening.profile != OpeningSpec::Profile::solitary) {
+    if (line.opening.profile == OpeningSpec::Profile::log_law) {
+      // eqs (38)-(39): the depth d of the log layer and its depth mean U (speed), U > 0
+      line.opening.depth = r.positive("depth");
+      if (!(line.opening.mean_speed() > 0.0)) {
+        r.fail("speed", "= " + format_number(line.opening.mean_speed()) +
+                            ": profile = \"log_law\" needs a positive depth-mean speed (eq. 39; of a time table, its last value)");
+      }
+      if (r.has("amplitude")) r.fail("amplitude", "is a key of profile = \"solitary\" only");
+    } else if (line.opening.profile != OpeningSpec::Profile::solitary) {
       for (const char* key : {"amplitude", "depth"}) {
-        if (r.has(key)) r.fail(key, "is a key of profile = \"solitary\" only");
+        if (r.has(key)) r.fail(key, "is a key of profile = \"solitary\" or \"log_law\" only");
       }
     }
   } else if (kind == "pressure") {
@@ -995,6 +1005,20 @@ Scene scene_from_table(toml::table& root, const std::string& file) {
   }
   if (toml::table* check = r.subtable("operator_check")) scene.operator_check = read_operator_check(*check, file);
   if (r.has("time")) scene.flow = read_flow(root, r, file);
+  // A log-law inlet (eq. 38) takes the scene's log-law constants and viscosity.
+  for (std::size_t i = 0; i < scene.boundaries.size(); ++i) {
+    auto& opening = scene.boundaries[i].opening;
+    if (scene.boundaries[i].kind != BoundaryKind::velocity || opening.profile != OpeningSpec::Profile::log_law) continue;
+    if (!scene.flow) {
+      throw InputError(file + ": key 'boundary." + std::to_string(i) +
+                       ".profile' = \"log_law\" needs a flow scene ([time] and [fluid_properties]: eq. 38 needs nu)");
+    }
+    const TurbulenceSpec c = scene.flow->turbulence ? *scene.flow->turbulence : TurbulenceSpec{};
+    opening.log_law_kappa = c.kappa;
+    opening.log_law_c_r = c.c_r;
+    opening.log_law_c_mu = c.c_mu;
+    opening.log_law_nu = scene.flow->fluid.nu;
+  }
   for (std::size_t i = 0; i < scene.boundaries.size(); ++i) {
     const auto& thermal = scene.boundaries[i].thermal;
     if ((thermal.temperature || thermal.heat_flux) && !(scene.flow && scene.flow->temperature)) {

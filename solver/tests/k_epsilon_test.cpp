@@ -352,8 +352,8 @@ TEST(KEpsilon2D, OpeningsReleaseParticlesWithKAndEpsilon) {
 
 // Eq. (39) solved for u_* by Newton's method (wall_function.hpp) converges to round-off over the
 // Reynolds numbers U d / nu from 1e2 to 1e7 (Table 2's are 1.1e5 and 5.6e5); and the log-law inlet
-// (log_law_inlet.hpp): its u integrates over (0, d) to U d (eq. 39), up to the viscous sublayer
-// that replaces the log law below y+_c = 11 (a share of about 11 nu / (u_* d) ln(...) of q), and
+// (log_law_inlet.hpp): its u integrates over (0, d) to U d (eq. 39) less the viscous sublayer's
+// deficit nu (y_c^2 / 2 - y_c / kappa), y_c = 11 where the sublayer replaces the log law, and
 // its vertices carry k = u_*^2 / sqrt(C_mu) (1 - z / d), which is u_*^2 / sqrt(C_mu) at the wall row
 // (z -> 0), and epsilon = u_*^3 / (kappa z) (1 - z / d).
 TEST(LogLawInlet, Eq39ConvergesAndTheProfileIntegratesToTheDischarge) {
@@ -376,9 +376,12 @@ TEST(LogLawInlet, Eq39ConvergesAndTheProfileIntegratesToTheDischarge) {
     const double z0 = std::exp(lo + (hi - lo) * i / n), z1 = std::exp(lo + (hi - lo) * (i + 1) / n);
     q += (z1 - z0) * inlet.speed(0.5 * (z0 + z1));
   }
-  const double sublayer = sublayer_edge(c) * 1e-6 / inlet.u_star;  // its thickness, m
-  EXPECT_NEAR(q, 0.21 * 0.547, 3.0 * sublayer * inlet.u_star);  // the sublayer's share only
-  EXPECT_NEAR(q, 0.21 * 0.547, 3e-4 * 0.21 * 0.547);
+  // eq. (39) integrates the log law down to z = 0; below y+_c the sublayer's u+ = y+ replaces it, and
+  // the flux it removes is nu int_0^{y_c} (ln(y+)/kappa + C_r - y+) dy+ = nu (y_c^2 / 2 - y_c / kappa)
+  // (y_c (ln(y_c)/kappa + C_r) = y_c^2 at the crossing): 3.4e-5 m^2/s here, 3e-4 of q
+  const double y_c = sublayer_edge(c);
+  const double deficit = 1e-6 * (0.5 * y_c * y_c - y_c / c.kappa);
+  EXPECT_NEAR(0.21 * 0.547 - q, deficit, 1e-6 * 0.21 * 0.547);
   EXPECT_EQ(inlet.speed(0.6), 0.0);  // dry above d
   EXPECT_EQ(inlet.speed(0.0), 0.0);
   const double k_wall = inlet.u_star * inlet.u_star / std::sqrt(0.09);

@@ -427,7 +427,7 @@ TEST(OpenBoundaries2D, AWetOutflowVertexRunsDownToMinusHalfAParticle) {
 // A log-law inlet (eqs 38-39, log_law_inlet.hpp): a channel 1 m high with the inlet on its left
 // side, wet up to d = 0.63 (dr = 0.1: vertices at z = 0.1 ... 0.9, those above d dry), U = 0.2 m/s,
 // nu = 1e-6. The vertices take eq. (38) at their height, times one scale, and the opening passes
-// exactly q = U d (eq. 39) per unit time; the dry vertices take no flux and no velocity.
+// exactly q = U d (eq. 39) per unit time; the vertices above d take no flux and no velocity.
 const std::string kLogLawInlet = R"(
 [numerics]
 dr = 0.1
@@ -476,10 +476,10 @@ TEST(LogLawInlet, TheOpeningPassesExactlyTheDischargeOfEq39) {
     if (!open.is_open_vertex(b)) continue;
     const double z = p.position[b].y();
     EXPECT_NEAR(p.velocity[b].y(), 0.0, 1e-15);
-    if (z > 0.63) {
+    if (z > 0.63) {  // above d: no velocity and (below) no flux; wet or dry by the fluid beside it
       ++dry;
-      EXPECT_TRUE(open.is_dry(b)) << z;
       EXPECT_EQ(p.velocity[b].x(), 0.0) << z;
+      p.volume[b] = 0.0;
       continue;
     }
     ++wet;
@@ -501,6 +501,15 @@ TEST(LogLawInlet, TheOpeningPassesExactlyTheDischargeOfEq39) {
   open.exchange_mass(dt);
   EXPECT_NEAR(open.ledger().at(0).mass_in, kRho * dt * 0.2 * 0.63, 1e-12 * kRho * dt * 0.2 * 0.63);
   EXPECT_EQ(open.ledger().at(0).mass_out, 0.0);
+  for (std::size_t b = 0; b < p.size(); ++b) {
+    if (open.is_open_vertex(b) && p.position[b].y() > 0.63) EXPECT_EQ(p.volume[b], 0.0) << p.position[b].y();
+  }
+  // measured dry (no fluid beside it) only above d: below d the inlet always passes its flux
+  std::vector<char> all_dry(d.mesh.n_vertices(), 1);
+  open.set_dry(all_dry);
+  for (std::size_t b = 0; b < p.size(); ++b) {
+    if (open.is_open_vertex(b)) EXPECT_EQ(open.is_dry(b), p.position[b].y() > 0.63) << p.position[b].y();
+  }
 }
 
 TEST(LogLawInlet, ATimeTableScalesTheProfileAndTheSceneIsChecked) {

@@ -7,6 +7,7 @@ the same scene laminar, over a resolution ladder."""
 from __future__ import annotations
 
 import csv
+import importlib.util
 import math
 from pathlib import Path
 
@@ -26,12 +27,12 @@ from sluice_vv.scene import resolved  # noqa: E402
 
 TABLES = {"ladder", "weir", "heads", "models", "viscosity", "window"}
 LADDER_KEYS = {"dr", "h_over_dr", "levels"}
-WEIR_KEYS = {"Hd", "Hp", "gauge_x", "why_gauge_x", "apex_half_width", "crest_to"}
+WEIR_KEYS = {"Hd", "Hp", "gauge_x", "why_gauge_x", "apex_half_width", "crest_to", "sections_x", "why_sections_x"}
 HEAD_KEYS = {"names", "scenes", "tiers"}
-MODEL_KEYS = {"names", "scenes"}
+MODEL_KEYS = {"names", "scenes", "tiers"}
 VISCOSITY_KEYS = {"nu", "why"}
 WINDOW_KEYS = {"end", "average", "why"}
-SECTIONS = (("upstream", "q_upstream"), ("crest", "q_crest"), ("apron", "q_apron"))
+SECTIONS = ("upstream", "crest", "apron")
 ROOT = Path(__file__).resolve().parents[2]
 
 
@@ -94,26 +95,31 @@ def measure(run, weir, window, g, hd, hp):
     in_window = times >= t_from - 1e-9
     h_mean = float(np.nanmean(head[in_window]))
     slope = np.polyfit(times[in_window], head[in_window], 1)[0] if np.count_nonzero(in_window) > 2 else math.nan
-    sections = {}
-    for label, probe in SECTIONS:
-        rows = read_csv(run.folder / "probes" / f"{probe}.csv")
-        t = np.array([float(r["time"]) for r in rows])
-        v = np.array([float(r["discharge"]) for r in rows])
-        sections[label] = float(np.mean(v[t >= t_from - 1e-9]))
     ledger = read_csv(run.folder / "mass_ledger.csv")
     closure = max(abs(float(r["closure"])) for r in ledger) / float(ledger[0]["initial_mass"])
-    # the time-mean pressure of the weir's wall vertices (upstream face top to the toe), per vertex
+    # the discharge through the sections x_s: sum of V_a u_a over the free particles within dr of
+    # x_s, over 2 dr (a section probe's Shepard velocity reaches a kernel support above the free
+    # surface and read 4 q on the thin apron flow); the time-mean wall pressure along the weir (the
+    # top of the upstream face to the toe), per vertex
+    dr = float(scene["numerics"]["dr"])
+    x_sections = dict(zip(SECTIONS, weir["sections_x"]))
+    flux = {s: [] for s in SECTIONS}
     pressure, count = {}, 0
     for path in sorted((run.folder / "snapshots").glob("snap_*.h5")):
         with h5py.File(path, "r") as f:
             if float(f.attrs["time"]) < t_from - 1e-9:
                 continue
             pos, kind, p = f["position"][:, :2], f["kind"][:], f["pressure"][:]
-        on = (kind == 1) & (pos[:, 0] >= -0.29 * hd) & (pos[:, 0] <= weir["crest_to"] * hd) & (pos[:, 1] > 0.5 * hp)
+            u = f["velocity"][:, 0]
+        for label, x_s in x_sections.items():
+            near = (kind == 0) & (np.abs(pos[:, 0] - x_s) < dr)
+            flux[label].append(dr * dr * float(np.sum(u[near])) / (2.0 * dr))
+        on = (kind == 1) & (pos[:, 0] >= -0.29 * hd) & (pos[:, 0] <= weir["crest_to"] * hd) & (pos[:, 1] > 0.5 * hp) & (pos[:, 1] <= hp + 1e-9)
         for (x, y), value in zip(pos[on], p[on]):
             key = (round(float(x), 6), round(float(y), 6))
             pressure[key] = pressure.get(key, 0.0) + float(value)
         count += 1
+    sections = {label: float(np.mean(v)) if v else math.nan for label, v in flux.items()}
     keys = sorted(pressure)
     x_crest = np.array([k[0] for k in keys]) / hd
     p_crest = np.array([pressure[k] / max(count, 1) for k in keys]) / (rho * g * h_mean)
@@ -133,8 +139,22 @@ def measure(run, weir, window, g, hd, hp):
         "sections": sections, "closure": closure, "x_crest": x_crest, "p_crest": p_crest,
         "apex": float(np.mean(p_crest[apex])) if np.any(apex) else math.nan,
         "min_crest": float(np.min(p_crest[on_crest])) if np.any(on_crest) else math.nan,
-        "x_return": x_return, "xs": xs, "surface": np.nanmean(eta[in_window], axis=0), "snapshots": count,
+        "x_return": x_return, "xs": xs, "surface": np.array([np.nanmean(c) if np.any(np.isfinite(c)) else np.nan for c in eta[in_window].T]), "snapshots": count,
     }
+
+
+def stale_scenes(folder):
+    """The scene files that differ from what make_scenes.py writes from the reference data."""
+    spec = importlib.util.spec_from_file_location("creager_make_scenes", folder / "make_scenes.py")
+    make = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(make)
+    stale = []
+    for tag, c in make.CASES.items():
+        for turbulent, suffix in ((True, ""), (False, "_laminar")):
+            path = folder / f"weir_{tag}{suffix}.toml"
+            if not path.exists() or path.read_text() != make.scene(tag, c, turbulent):
+                stale.append(path.name)
+    return stale
 
 
 def evaluate(case, ctx) -> CaseResult:
@@ -145,6 +165,10 @@ def evaluate(case, ctx) -> CaseResult:
     ladder, weir, heads, models = case.data["ladder"], case.data["weir"], case.data["heads"], case.data["models"]
     window = case.data["window"]
     name = case.name
+    stale = stale_scenes(case.folder)
+    if stale:
+        return CaseResult(name, case.kind, case.claim, [failed(name, "scenes", f"{', '.join(stale)}: not what make_scenes.py "
+                                                                          "writes from the reference data (run it)")])
     hd, hp = float(weir["Hd"]), float(weir["Hp"])
     levels = ladder["dr"][: ladder["levels"][ctx.tier]]
     chosen = heads["tiers"][ctx.tier]
@@ -154,6 +178,8 @@ def evaluate(case, ctx) -> CaseResult:
     for h in chosen:
         scene_of = dict(zip(heads["names"], heads["scenes"]))[h]
         for m, suffix in zip(models["names"], models["scenes"]):
+            if m not in models["tiers"][ctx.tier]:
+                continue
             scene = case.folder / scene_of.replace(".toml", f"{suffix}.toml")
             runs[(h, m)] = ctx.runner.run_all([RunRequest("run", scene, settings(d)) for d in levels])
     every = [r for rs in runs.values() for r in rs]
@@ -163,7 +189,7 @@ def evaluate(case, ctx) -> CaseResult:
     g = -float(resolved(every[0])["fluid_properties"]["gravity"][1])
     quantities = ("H / H_Cq - 1", "H drift over the window / H", "apex pressure / (rho g H)",
                   "min crest pressure / (rho g H), -0.28 <= x/Hd <= 1", "x/Hd where the crest pressure turns positive",
-                  "mass ledger closure") + tuple(f"|Q_{s} / q - 1|" for s, _ in SECTIONS)
+                  "mass ledger closure") + tuple(f"|Q_{s} / q - 1|" for s in SECTIONS)
     measured = {qn: {} for qn in quantities}
     rows = []
     fig, (ax_s, ax_p, ax_h) = plt.subplots(1, 3, figsize=(17, 4.8))
@@ -177,10 +203,10 @@ def evaluate(case, ctx) -> CaseResult:
         for i, (d, run) in enumerate(zip(levels, rs)):
             r = measure(run, weir, window, g, hd, hp)
             h_cq, cq = cq_head(r["q"], g, hd)
-            sec = [abs(r["sections"][s] / r["q"] - 1.0) for s, _ in SECTIONS]
+            sec = [abs(r["sections"][s] / r["q"] - 1.0) for s in SECTIONS]
             per_level.append((r["h_mean"] / h_cq - 1.0, r["drift"], r["apex"], r["min_crest"], r["x_return"], r["closure"], *sec))
             rows.append([h, m, d, int(run.summary["n_particles"]), int(run.summary["n_steps"]), r["q"], h_cq, cq, r["h_mean"],
-                         r["h_mean"] / h_cq - 1.0, r["drift"]] + [r["sections"][s] / r["q"] for s, _ in SECTIONS] +
+                         r["h_mean"] / h_cq - 1.0, r["drift"]] + [r["sections"][s] / r["q"] for s in SECTIONS] +
                         [r["apex"], r["min_crest"], r["x_return"], r["snapshots"], r["closure"]] + cost_cells(run))
             style = "-" if i == len(levels) - 1 else ":"
             ax_s.plot(r["xs"], r["surface"], ls=style, color=f"C{ci}", lw=1.0, label=f"{label}, dr = {d}")
@@ -213,7 +239,7 @@ def evaluate(case, ctx) -> CaseResult:
     table = Table(f"runs (means over the last {window['average']:g} s of {window['end']:g} s; pressures time-mean "
                   "over the window's snapshots)",
                   ["H/Hd", "model", "dr", "particles", "steps", "q (m^2/s)", "H_Cq (m)", "Cq", "H (m)", "H / H_Cq - 1",
-                   "H drift / H"] + [f"Q_{s} / q" for s, _ in SECTIONS] +
+                   "H drift / H"] + [f"Q_{s} / q" for s in SECTIONS] +
                   ["apex p / rho g H", "min crest p / rho g H", "x/Hd, p turns positive", "snapshots", "ledger closure"] +
                   COST_COLUMNS, rows)
     return CaseResult(name, case.kind, case.claim, [],

@@ -124,25 +124,6 @@ fields = ["velocity", "pressure", "kind", "free_surface"]
 name = "eta"
 kind = "elevation"
 x = [{", ".join(f"{g:g}" for g in gauges)}]
-
-# the discharge through three sections: upstream, over the crest apex, on the apron
-[[probe]]
-name = "q_upstream"
-kind = "section"
-from = [-1.2, 0.0]
-to = [-1.2, {TOP - 0.01:g}]
-
-[[probe]]
-name = "q_crest"
-kind = "section"
-from = [0.0, {HP:g}]
-to = [0.0, {TOP - 0.01:g}]
-
-[[probe]]
-name = "q_apron"
-kind = "section"
-from = [{round(0.5 * (x_toe + x_out), 3):g}, 0.0]
-to = [{round(0.5 * (x_toe + x_out), 3):g}, {TOP - 0.01:g}]
 '''
 
 

@@ -98,7 +98,7 @@ void KEpsilon2D::set_vertex_values() {
       // a log-law inlet imposes eq. (38) where it is wet (the particles it releases carry it)
       const LogLawInlet inlet(mesh.polyline_opening[line]);
       const double z = mesh.vertex[v].dot(-fluid_.gravity.normalized()) - log_law_bed_[line];
-      if (inlet.wet(z)) {
+      if (inlet.inflows(z)) {
         const LogLawState s = inlet.state(z);
         p.k[a] = std::max(s.k, spec_.k_min);
         p.epsilon[a] = std::max(s.epsilon, spec_.epsilon_min);

@@ -7,7 +7,8 @@
 // along the inward normal, u_* the root of eq. (39), U = u_* ((ln(u_* d / nu) - 1)/kappa + C_r),
 // for the opening's depth-mean speed U and depth d (Newton, wall_function.hpp; eq. 39 is the depth
 // mean of eq. 38's u, unit test WallFunction.DepthMeanShearVelocityIsEq39AndTable2). Above d the
-// opening is dry: no flux, u = 0. The particles only sample u at the opening's vertices, and the
+// opening takes no flux and imposes u = 0; whether it is dry there (p = 0) is measured, as for any
+// opening, from the fluid beside it (OpenBoundaries2D::is_dry). The particles only sample u at the opening's vertices, and the
 // trapezoid of eq. (15) over them (zero at the bed's wall vertex and at the first dry vertex) is
 // not U d: OpenBoundaries2D scales the vertex speeds by U d / (that trapezoid) so that the opening
 // passes exactly q = U d (as it scales the parabola). k and epsilon are the vertices' values where
@@ -34,10 +35,11 @@ struct LogLawInlet {
     u_star = depth_mean_shear_velocity(constants, mean_speed, depth, nu);  // eq. (39)
   }
 
-  bool wet(double z) const { return z > 0.0 && z <= depth * (1.0 + 1e-12); }
+  // whether height z lies in the inflow, 0 < z <= d
+  bool inflows(double z) const { return z > 0.0 && z <= depth * (1.0 + 1e-12); }
 
-  // eq. (38), first line, at height z above the bed (0 where dry or at the bed)
-  double speed(double z) const { return wet(z) ? log_law_profile(constants, u_star, z, depth, nu).u : 0.0; }
+  // eq. (38), first line, at height z above the bed (0 above d or at the bed)
+  double speed(double z) const { return inflows(z) ? log_law_profile(constants, u_star, z, depth, nu).u : 0.0; }
 
   // eq. (38) at height z (0 < z); k and epsilon vanish at z = d (the caller floors them)
   LogLawState state(double z) const { return log_law_profile(constants, u_star, z, depth, nu); }

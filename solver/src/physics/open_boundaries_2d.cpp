@@ -181,13 +181,19 @@ bool OpenBoundaries2D::above_the_wave(int v) const {
   const auto& spec = spec_of_vertex(v);
   if (disc_.mesh.vertex_kind[static_cast<std::size_t>(v)] != BoundaryKind::velocity) return false;
   // a log-law inlet is wet up to its depth d, as a solitary-wave inlet up to d + eta(t)
-  if (spec.profile == OpeningSpec::Profile::log_law) return !LogLawInlet(spec).wet(height_above_bed(v));
+  if (spec.profile == OpeningSpec::Profile::log_law) return !LogLawInlet(spec).inflows(height_above_bed(v));
   return spec.profile == OpeningSpec::Profile::solitary && height_above_bed(v) > solitary_wave(spec).total_depth(time_);
 }
 
 bool OpenBoundaries2D::is_dry(std::size_t a) const {
   const int v = disc_.particles.vertex_id[a];
-  if ((spec_of_vertex(v).profile == OpeningSpec::Profile::solitary || spec_of_vertex(v).profile == OpeningSpec::Profile::log_law) &&
+  if (spec_of_vertex(v).profile == OpeningSpec::Profile::log_law) {
+    // below d always wet (it passes q); above d by its measured wetness, as any opening: forced dry,
+    // the vertices between d and a free surface above it took p = 0 inside the water, and at
+    // dr = Hp / 20 the Creager weir blew up there (30 m/s beside the inlet at t = 1.4 s)
+    return above_the_wave(v) && !dry_vertex_.empty() && dry_vertex_[static_cast<std::size_t>(v)];
+  }
+  if (spec_of_vertex(v).profile == OpeningSpec::Profile::solitary &&
       disc_.mesh.vertex_kind[static_cast<std::size_t>(v)] == BoundaryKind::velocity) {
     return above_the_wave(v);  // the wave says where the inlet is wet, not the fluid beside it
   }

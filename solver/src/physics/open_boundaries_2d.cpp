@@ -133,8 +133,8 @@ double OpenBoundaries2D::normal_speed(int v) const {
 }
 
 // U d / the discrete flux of the unscaled eq. (38) (log_law_inlet.hpp): the trapezoid of eq. (15)
-// over the opening's segments as exchange_mass takes it, zero at wall vertices and at dry vertices
-// (above d), so that the scaled vertex speeds pass exactly q = U d.
+// over the opening's segments as exchange_mass takes it, zero at wall vertices and at the vertices
+// above d, so that the scaled vertex speeds pass exactly q = U d.
 double OpenBoundaries2D::log_law_flux_scale(int polyline, const Vec2& gravity) const {
   const auto& mesh = disc_.mesh;
   const auto& spec = mesh.polyline_opening[static_cast<std::size_t>(polyline)];
@@ -180,7 +180,7 @@ double OpenBoundaries2D::height_above_bed(int v) const {
 bool OpenBoundaries2D::above_the_wave(int v) const {
   const auto& spec = spec_of_vertex(v);
   if (disc_.mesh.vertex_kind[static_cast<std::size_t>(v)] != BoundaryKind::velocity) return false;
-  // a log-law inlet is wet up to its depth d, as a solitary-wave inlet up to d + eta(t)
+  // a log-law inlet takes in fluid up to its depth d, as a solitary-wave inlet up to d + eta(t)
   if (spec.profile == OpeningSpec::Profile::log_law) return !LogLawInlet(spec).inflows(height_above_bed(v));
   return spec.profile == OpeningSpec::Profile::solitary && height_above_bed(v) > solitary_wave(spec).total_depth(time_);
 }

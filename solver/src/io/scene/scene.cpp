@@ -448,9 +448,8 @@ PolylineSpec read_boundary(toml::table& t, const std::string& path, const std::s
       }
       if (r.has("amplitude")) r.fail("amplitude", "is a key of profile = \"solitary\" only");
     } else if (line.opening.profile != OpeningSpec::Profile::solitary) {
-      for (const char* key : {"amplitude", "depth"}) {
-        if (r.has(key)) r.fail(key, "is a key of profile = \"solitary\" or \"log_law\" only");
-      }
+      if (r.has("amplitude")) r.fail("amplitude", "is a key of profile = \"solitary\" only");
+      if (r.has("depth")) r.fail("depth", "is a key of profile = \"solitary\" or \"log_law\" only");
     }
   } else if (kind == "pressure") {
     // eqs (25)-(26) with the condition of section 5.4 (see OpeningSpec).

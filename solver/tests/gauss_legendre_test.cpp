@@ -23,7 +23,9 @@ TEST(GaussLegendre, IsExactUpToDegree2nMinus1) {
     for (int k = 0; k <= 2 * n - 1; ++k)
       EXPECT_NEAR(rule_integral(g, k), exact_integral(k), 1e-13) << "n = " << n << ", x^" << k;
     // the error on x^2n is 2^(2n+1) (n!)^4 / ((2n+1) ((2n)!)^2): 0.67 at n = 1, 2.9e-6 at n = 10
-    if (n <= 10) EXPECT_GT(std::abs(rule_integral(g, 2 * n) - exact_integral(2 * n)), 1e-7) << "n = " << n;
+    if (n <= 10) {
+      EXPECT_GT(std::abs(rule_integral(g, 2 * n) - exact_integral(2 * n)), 1e-7) << "n = " << n;
+    }
   }
 }
 

@@ -555,13 +555,17 @@ TEST(LogLawInlet, TheOpeningPassesExactlyTheDischargeOfEq39) {
   EXPECT_NEAR(open.ledger().at(0).mass_in, kRho * dt * 0.2 * 0.63, 1e-12 * kRho * dt * 0.2 * 0.63);
   EXPECT_EQ(open.ledger().at(0).mass_out, 0.0);
   for (std::size_t b = 0; b < p.size(); ++b) {
-    if (open.is_open_vertex(b) && p.position[b].y() > 0.63) EXPECT_EQ(p.volume[b], 0.0) << p.position[b].y();
+    if (open.is_open_vertex(b) && p.position[b].y() > 0.63) {
+      EXPECT_EQ(p.volume[b], 0.0) << p.position[b].y();
+    }
   }
   // measured dry (no fluid beside it) only above d: below d the inlet always passes its flux
   std::vector<char> all_dry(d.mesh.n_vertices(), 1);
   open.set_dry(all_dry);
   for (std::size_t b = 0; b < p.size(); ++b) {
-    if (open.is_open_vertex(b)) EXPECT_EQ(open.is_dry(b), p.position[b].y() > 0.63) << p.position[b].y();
+    if (open.is_open_vertex(b)) {
+      EXPECT_EQ(open.is_dry(b), p.position[b].y() > 0.63) << p.position[b].y();
+    }
   }
 }
 
